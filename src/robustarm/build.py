@@ -1,0 +1,174 @@
+"""Build objects from a validated experiment config: the one place where strings become objects."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from robustarm.config import (
+    AdaptiveRhoConfig,
+    BoundRhoConfig,
+    ComputedTorqueConfig,
+    ConfigError,
+    ExperimentConfig,
+    FixedRhoConfig,
+    FrictionConfig,
+    HoldConfig,
+    QuinticConfig,
+    RaisedCosineConfig,
+    RhoConfig,
+    SinusoidConfig,
+    TrajectoryConfig,
+)
+from robustarm.control import (
+    AdaptiveRho,
+    BoundRho,
+    ComputedTorque,
+    Controller,
+    FixedRho,
+    RhoLaw,
+    RobustInverseDynamics,
+)
+from robustarm.models import Friction, TwoLinkArm, TwoLinkParams
+from robustarm.models.base import Model
+from robustarm.plant import Plant
+from robustarm.simulate import check_options
+from robustarm.trajectories import Hold, Quintic, Sinusoid, Trajectory
+
+# Each robot family: its parameter dataclass and its model class.
+FAMILIES: dict[str, tuple[type, type]] = {"two_link": (TwoLinkParams, TwoLinkArm)}
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """Everything :func:`robustarm.simulate.simulate` needs, built from one config."""
+
+    config: ExperimentConfig
+    plant: Plant
+    model: Model
+    controller: Controller
+    trajectory: Trajectory
+    options: dict[str, Any]
+
+
+def _friction(config: FrictionConfig, path: str) -> Friction:
+    try:
+        return Friction(viscous=config.viscous, coulomb=config.coulomb)
+    except ValueError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def _params(family: str, base: Any, changes: dict[str, float], path: str) -> Any:
+    params_cls, _ = FAMILIES[family]
+    names = {f.name for f in dataclasses.fields(params_cls)}
+    for key in changes:
+        if key not in names:
+            raise ConfigError(
+                f"{path}.{key}: unknown parameter of the {family} family; expected one of "
+                + ", ".join(sorted(names))
+            )
+    try:
+        return dataclasses.replace(base, **changes) if base is not None else params_cls(**changes)
+    except ValueError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
+    """The plant's true model and the controller's (possibly wrong) model."""
+    family = config.plant.family
+    _, model_cls = FAMILIES[family]
+    true_params = _params(family, None, config.plant.params, "plant.params")
+    wrong_params = _params(family, true_params, config.model.params, "model.params")
+    if config.model.com == "midpoint":
+        lengths = {f.name for f in dataclasses.fields(wrong_params) if f.name.startswith("a")}
+        explicit = {k for k in config.model.params if k.startswith("l")}
+        if explicit:
+            raise ConfigError(
+                f"model.params.{sorted(explicit)[0]}: cannot be set together with "
+                "model.com = 'midpoint' (which sets every l_i = a_i / 2)"
+            )
+        midpoints = {"l" + name[1:]: getattr(wrong_params, name) / 2 for name in lengths}
+        wrong_params = dataclasses.replace(wrong_params, **midpoints)
+    try:
+        plant_model = model_cls(true_params, _friction(config.plant.friction, "plant.friction"))
+        model = model_cls(wrong_params, _friction(config.model.friction, "model.friction"))
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    return plant_model, model
+
+
+def build_trajectory(config: TrajectoryConfig) -> Trajectory:
+    match config:
+        case RaisedCosineConfig():
+            return Sinusoid.raised_cosine(config.start, config.amplitude, config.omega)
+        case SinusoidConfig():
+            return Sinusoid(config.offset, config.amplitude, config.omega, config.phase)
+        case QuinticConfig():
+            return Quintic(config.times, config.points)
+        case HoldConfig():
+            return Hold(config.position)
+    raise AssertionError(config)
+
+
+def build_rho(config: RhoConfig) -> RhoLaw:
+    match config:
+        case FixedRhoConfig():
+            return FixedRho(config.value)
+        case BoundRhoConfig():
+            return BoundRho(alpha=config.alpha, Q_M=config.Q_M, Phi=config.Phi, B_M=config.B_M)
+        case AdaptiveRhoConfig():
+            return AdaptiveRho(rate=config.rate, rho0=config.rho0)
+    raise AssertionError(config)
+
+
+def build_controller(config: ExperimentConfig, model: Model) -> Controller:
+    c = config.controller
+    if isinstance(c, ComputedTorqueConfig):
+        return ComputedTorque(model, np.asarray(c.Kp), np.asarray(c.Kd))
+    P = None if c.P is None else np.asarray(c.P)
+    return RobustInverseDynamics(
+        model,
+        np.asarray(c.Kp),
+        np.asarray(c.Kd),
+        build_rho(c.rho),
+        P=P,
+        epsilon=c.epsilon,
+        vdot_source=c.vdot_source,
+    )
+
+
+def build(config: ExperimentConfig) -> Experiment:
+    """Build plant, controller's model, controller and trajectory; ConfigError on bad values."""
+    plant_model, model = build_models(config)
+    n = plant_model.n
+    try:
+        trajectory = build_trajectory(config.trajectory)
+    except ValueError as exc:
+        raise ConfigError(f"trajectory: {exc}") from None
+    if trajectory.n != n:
+        raise ConfigError(f"trajectory: has {trajectory.n} joints, expected {n} (the robot's)")
+    try:
+        controller = build_controller(config, model)
+    except ValueError as exc:
+        raise ConfigError(f"controller: {exc}") from None
+    sim = config.simulation
+    for name in ("q0", "dq0"):
+        value = getattr(sim, name)
+        if value is not None and len(value) != n:
+            raise ConfigError(f"simulation.{name} = {list(value)}: expected {n} values")
+    options = {
+        "t_final": sim.t_final,
+        "dt_control": sim.dt_control,
+        "substeps": sim.substeps,
+        "q0": None if sim.q0 is None else np.asarray(sim.q0),
+        "dq0": None if sim.dq0 is None else np.asarray(sim.dq0),
+        "divergence_bound": sim.divergence_bound,
+    }
+    try:
+        check_options(sim.t_final, sim.dt_control, sim.substeps, sim.divergence_bound)
+    except ValueError as exc:
+        raise ConfigError(f"simulation.{exc}") from None
+    return Experiment(config, Plant(plant_model), model, controller, trajectory, options)

@@ -1,0 +1,372 @@
+"""Typed experiment files: load a TOML file, apply ``--set`` overrides, validate, dump.
+
+The schema is the dataclasses below; :func:`parse_section` reads a TOML table into them and
+names the key, the value and what was expected when something is wrong (:class:`ConfigError`).
+Numbers may be written as arithmetic expressions in strings (``"pi/4"``), read by
+:func:`robustarm.expressions.parse_number`. Objects are built from a validated config in
+:mod:`robustarm.build`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, Union
+
+import tomli_w
+
+from robustarm.expressions import ExpressionError, parse_number
+
+
+class ConfigError(ValueError):
+    """An experiment file or override is invalid; the message says where and what was expected."""
+
+
+# --- the schema -------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FrictionConfig:
+    """Joint friction of eq. 2.48: viscous F_v [N·m·s/rad] and Coulomb F_s [N·m], per joint."""
+
+    viscous: tuple[float, ...] = ()
+    coulomb: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    """The true arm. ``params`` overrides the family's defaults (the seed's values)."""
+
+    family: Literal["two_link"] = "two_link"
+    params: dict[str, float] = field(default_factory=dict)
+    friction: FrictionConfig = field(default_factory=FrictionConfig)
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """The controller's model: the plant's parameters with ``params`` changed.
+
+    com : how a changed link length moves the centre of mass. ``"lengths_only"`` keeps every
+    l_i (the literal reading of the seed's â1 = 0.5, â2 = 0.7; a2 then does not enter
+    eq. 2.69); ``"midpoint"`` puts each centre of mass at the middle of its link, l̂_i = â_i / 2.
+    friction : the model's friction; by default the model assumes none.
+    """
+
+    params: dict[str, float] = field(default_factory=dict)
+    com: Literal["lengths_only", "midpoint"] = "lengths_only"
+    friction: FrictionConfig = field(default_factory=FrictionConfig)
+
+
+@dataclass(frozen=True)
+class RaisedCosineConfig:
+    """q_d = start + amplitude (1 − cos(omega t)); the seed's references (§3.2.2)."""
+
+    type: Literal["raised_cosine"]
+    start: tuple[float, ...]
+    amplitude: tuple[float, ...]
+    omega: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class SinusoidConfig:
+    """q_d = offset + amplitude cos(omega t + phase) [rad, rad/s]."""
+
+    type: Literal["sinusoid"]
+    offset: tuple[float, ...]
+    amplitude: tuple[float, ...]
+    omega: tuple[float, ...]
+    phase: tuple[float, ...] | None = None
+
+
+@dataclass(frozen=True)
+class QuinticConfig:
+    """Rest-to-rest quintic segments through ``points`` at ``times`` [s]."""
+
+    type: Literal["quintic"]
+    times: tuple[float, ...]
+    points: tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
+class HoldConfig:
+    """A constant set point."""
+
+    type: Literal["hold"]
+    position: tuple[float, ...]
+
+
+TrajectoryConfig = RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldConfig
+
+
+@dataclass(frozen=True)
+class FixedRhoConfig:
+    type: Literal["fixed"]
+    value: float
+
+
+@dataclass(frozen=True)
+class BoundRhoConfig:
+    """ρ of eq. 3.34 from the bounds α, Q_M, Φ, B_M."""
+
+    type: Literal["bound"]
+    alpha: float
+    Q_M: float
+    Phi: float
+    B_M: float
+
+
+@dataclass(frozen=True)
+class AdaptiveRhoConfig:
+    """The seed's online ρ: ρ̇ = rate while V̇ > 0."""
+
+    type: Literal["adaptive"]
+    rate: float
+    rho0: float = 0.0
+
+
+RhoConfig = FixedRhoConfig | BoundRhoConfig | AdaptiveRhoConfig
+
+
+@dataclass(frozen=True)
+class ComputedTorqueConfig:
+    type: Literal["computed_torque"]
+    Kp: tuple[float, ...] | tuple[tuple[float, ...], ...]
+    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
+class RobustConfig:
+    """The robust unit-vector law of §3.2; P defaults to the identity."""
+
+    type: Literal["robust"]
+    Kp: tuple[float, ...] | tuple[tuple[float, ...], ...]
+    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
+    rho: RhoConfig
+    P: tuple[tuple[float, ...], ...] | None = None
+    epsilon: float = 0.0
+    vdot_source: Literal["plant_acceleration", "difference"] = "plant_acceleration"
+
+
+ControllerConfig = ComputedTorqueConfig | RobustConfig
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    """Sampled-data loop settings, SI units. q0, dq0 default to zeros."""
+
+    t_final: float = 10.0
+    dt_control: float = 1e-3
+    substeps: int = 1
+    q0: tuple[float, ...] | None = None
+    dq0: tuple[float, ...] | None = None
+    divergence_bound: float = 1e6
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """One closed-loop experiment: plant, controller's model, trajectory, controller, loop."""
+
+    trajectory: TrajectoryConfig
+    controller: ControllerConfig
+    name: str = "experiment"
+    notes: str = ""
+    plant: PlantConfig = field(default_factory=PlantConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)
+
+
+# --- reading tables into the schema ------------------------------------------------------------
+
+
+def _describe(annotation: Any) -> str:
+    origin = typing.get_origin(annotation)
+    if annotation is float:
+        return "a number"
+    if annotation is int:
+        return "an integer"
+    if annotation is str:
+        return "a string"
+    if origin is Literal:
+        return "one of " + ", ".join(repr(a) for a in typing.get_args(annotation))
+    if origin is tuple:
+        inner = typing.get_args(annotation)[0]
+        return "a matrix (list of lists of numbers)" if typing.get_origin(inner) is tuple else (
+            "a list of numbers"
+        )
+    if origin is dict:
+        return "a table of numbers"
+    if dataclasses.is_dataclass(annotation):
+        return "a table"
+    if origin in (Union, types.UnionType):
+        return " or ".join(_describe(a) for a in typing.get_args(annotation) if a is not type(None))
+    return str(annotation)
+
+
+def _number(value: Any, path: str) -> float:
+    if isinstance(value, bool):
+        raise ConfigError(f"{path} = {value!r}: expected a number, got a boolean")
+    if isinstance(value, int | float):
+        if not math.isfinite(value):
+            raise ConfigError(f"{path} = {value!r}: expected a finite number")
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return parse_number(value)
+        except ExpressionError as exc:
+            raise ConfigError(f"{path} = {value!r}: expected a number ({exc})") from None
+    raise ConfigError(f"{path} = {value!r}: expected a number, got {type(value).__name__}")
+
+
+def _value(annotation: Any, value: Any, path: str) -> Any:
+    origin = typing.get_origin(annotation)
+    if origin in (Union, types.UnionType):
+        options = [a for a in typing.get_args(annotation) if a is not type(None)]
+        if all(dataclasses.is_dataclass(a) for a in options):
+            return _tagged(options, value, path)
+        for option in options:
+            try:
+                return _value(option, value, path)
+            except ConfigError:
+                continue
+        raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
+    if annotation is float:
+        return _number(value, path)
+    if annotation is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{path} = {value!r}: expected an integer")
+        return value
+    if annotation is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{path} = {value!r}: expected a string")
+        return value
+    if origin is Literal:
+        choices = typing.get_args(annotation)
+        if value not in choices:
+            raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
+        return value
+    if origin is tuple:
+        if not isinstance(value, list):
+            raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
+        inner = typing.get_args(annotation)[0]
+        return tuple(_value(inner, v, f"{path}[{i}]") for i, v in enumerate(value))
+    if origin is dict:
+        if not isinstance(value, dict):
+            raise ConfigError(f"{path} = {value!r}: expected a table of numbers")
+        return {str(k): _number(v, f"{path}.{k}") for k, v in value.items()}
+    if dataclasses.is_dataclass(annotation):
+        return parse_section(typing.cast(type, annotation), value, path)
+    raise TypeError(f"no reader for {annotation!r}")  # a schema bug, not a user error
+
+
+def _tagged(options: list[Any], value: Any, path: str) -> Any:
+    """A table whose ``type`` key picks one of several dataclasses."""
+    tags = {typing.get_args(typing.get_type_hints(o)["type"])[0]: o for o in options}
+    if not isinstance(value, dict):
+        raise ConfigError(f"{path} = {value!r}: expected a table with a 'type' key")
+    if "type" not in value:
+        raise ConfigError(f"{path}.type is missing: expected one of {', '.join(map(repr, tags))}")
+    if value["type"] not in tags:
+        raise ConfigError(
+            f"{path}.type = {value['type']!r}: expected one of {', '.join(map(repr, tags))}"
+        )
+    return parse_section(tags[value["type"]], value, path)
+
+
+def parse_section(cls: type, table: Any, path: str = "") -> Any:
+    """Read a TOML table into the dataclass ``cls``; unknown or missing keys are errors."""
+    where = path or "the file"
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where} = {table!r}: expected a table")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(table) - set(fields))
+    if unknown:
+        key = f"{path}.{unknown[0]}" if path else unknown[0]
+        raise ConfigError(
+            f"{key}: unknown key in {where}; expected one of {', '.join(sorted(fields))}"
+        )
+    values = {}
+    for name, f in fields.items():
+        key = f"{path}.{name}" if path else name
+        if name in table:
+            values[name] = _value(hints[name], table[name], key)
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ConfigError(f"{key} is missing: expected {_describe(hints[name])}")
+    return cls(**values)
+
+
+# --- files and overrides ----------------------------------------------------------------------
+
+
+def apply_override(table: dict[str, Any], assignment: str) -> None:
+    """Apply one ``--set key.path=value`` to a raw TOML table, in place.
+
+    The value is read as a TOML value (``15``, ``[49, 68]``, ``"midpoint"``); text that is not
+    valid TOML is taken as a string, so ``--set model.com=midpoint`` works unquoted.
+    """
+    key, sep, text = assignment.partition("=")
+    key = key.strip()
+    if not sep or not key or any(not part for part in key.split(".")):
+        raise ConfigError(f"--set {assignment!r}: expected KEY=VALUE, e.g. controller.rho.rate=15")
+    try:
+        value = tomllib.loads(f"v = {text.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = text.strip()
+    *parents, last = key.split(".")
+    node = table
+    for i, part in enumerate(parents):
+        child = node.setdefault(part, {})
+        if not isinstance(child, dict):
+            raise ConfigError(f"--set {key}: {'.'.join(parents[: i + 1])} is not a table")
+        node = child
+    node[last] = value
+
+
+def load_table(path: str | Path) -> dict[str, Any]:
+    """The raw TOML table of an experiment file, with a clear error if unreadable."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the experiment file ({exc.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+
+
+def load_experiment(path: str | Path, overrides: tuple[str, ...] = ()) -> ExperimentConfig:
+    """Load, override and validate an experiment file."""
+    table = load_table(path)
+    for assignment in overrides:
+        apply_override(table, assignment)
+    return parse_section(ExperimentConfig, table)
+
+
+def to_table(config: Any) -> dict[str, Any]:
+    """The resolved config as a TOML-ready table (defaults filled in, ``None`` left out)."""
+
+    def convert(value: Any) -> Any:
+        if dataclasses.is_dataclass(value) and not isinstance(value, type):
+            return {
+                f.name: convert(getattr(value, f.name))
+                for f in dataclasses.fields(value)
+                if getattr(value, f.name) is not None
+            }
+        if isinstance(value, tuple | list):
+            return [convert(v) for v in value]
+        if isinstance(value, dict):
+            return {k: convert(v) for k, v in value.items()}
+        return value
+
+    return typing.cast(dict[str, Any], convert(config))
+
+
+def dump_experiment(config: ExperimentConfig) -> str:
+    """The resolved experiment as TOML text; :func:`load_experiment` reads it back."""
+    return tomli_w.dumps(to_table(config))

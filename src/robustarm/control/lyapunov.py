@@ -1,0 +1,36 @@
+"""The error system of §3.2 and its Lyapunov matrix Q (eq. 3.19–3.24)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import solve_continuous_lyapunov
+
+from robustarm.models.base import Array
+
+
+def error_system(Kp: Array, Kd: Array) -> tuple[Array, Array]:
+    """H̃ = H − D K = [[0, I], [−K_P, −K_D]] : (2n, 2n) and D = [0; I] : (2n, n) (eq. 3.19–3.21)."""
+    Kp, Kd = np.asarray(Kp, dtype=float), np.asarray(Kd, dtype=float)
+    n = Kp.shape[0]
+    H_tilde = np.block([[np.zeros((n, n)), np.eye(n)], [-Kp, -Kd]])
+    D = np.vstack([np.zeros((n, n)), np.eye(n)])
+    return H_tilde, D
+
+
+def lyapunov_matrix(Kp: Array, Kd: Array, P: Array) -> Array:
+    """Q solving H̃ᵀ Q + Q H̃ = −P (eq. 3.24) : (2n, 2n).
+
+    This is MATLAB's ``Q = lyap(H_tilde', P)`` used by the seed (§3.2.2). Raises ValueError
+    when H̃ is not Hurwitz or P is not symmetric positive definite, since Q is then not the
+    positive definite matrix the Lyapunov argument needs.
+    """
+    H_tilde, _ = error_system(Kp, Kd)
+    P = np.asarray(P, dtype=float)
+    if P.shape != H_tilde.shape:
+        raise ValueError(f"P has shape {P.shape}: expected {H_tilde.shape}")
+    if not np.allclose(P, P.T) or np.linalg.eigvalsh(P).min() <= 0:
+        raise ValueError("P must be symmetric positive definite")
+    if np.linalg.eigvals(H_tilde).real.max() >= 0:
+        raise ValueError("H̃ is not Hurwitz: K_P and K_D must be positive definite")
+    Q = solve_continuous_lyapunov(H_tilde.T, -P)
+    return 0.5 * (Q + Q.T)

@@ -1,0 +1,235 @@
+"""The closed-form two-link planar arm of §2.2 (eq. 2.69–2.71).
+
+Joint angles ϑ1, ϑ2 [rad] in the vertical plane; gravity acts along −y (g_0 = [0, −g, 0]).
+Motors sit on the joint axes: rotor 1 on the base, rotor 2 on link 1 at distance a1 (§2.2).
+
+The arithmetic lives in plain functions of a packed parameter array ``theta : (..., 15)``
+(order :data:`PARAMETER_NAMES`) so that a batch of different arms is one array and the same
+kernels can be compiled later; :class:`TwoLinkArm` wraps them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from robustarm.models.base import Array
+from robustarm.models.friction import Friction
+
+PARAMETER_NAMES = (
+    "a1", "a2", "l1", "l2", "m_l1", "m_l2", "I_l1", "I_l2",
+    "k_r1", "k_r2", "m_m1", "m_m2", "I_m1", "I_m2", "g",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class TwoLinkParams:
+    """Every parameter of eq. 2.69, in SI units. Defaults: the seed's arm (§3.1, §3.2.2).
+
+    a1, a2 : link lengths [m]; l1, l2 : distance of each link's centre of mass from its joint
+    axis [m]; m_l1, m_l2 : link masses [kg]; I_l1, I_l2 : link inertias about their centres of
+    mass [kg·m²]; k_r1, k_r2 : gear ratios [-]; m_m1, m_m2 : rotor masses [kg]; I_m1, I_m2 :
+    rotor inertias about their axes [kg·m²]; g : gravity [m/s²].
+    """
+
+    a1: float = 1.0
+    a2: float = 1.0
+    l1: float = 0.5
+    l2: float = 0.5
+    m_l1: float = 50.0
+    m_l2: float = 50.0
+    I_l1: float = 10.0
+    I_l2: float = 10.0
+    k_r1: float = 0.0
+    k_r2: float = 0.0
+    m_m1: float = 0.0
+    m_m2: float = 0.0
+    I_m1: float = 0.0
+    I_m2: float = 0.0
+    g: float = 9.81
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = float(getattr(self, f.name))
+            if not np.isfinite(value):
+                raise ValueError(f"{f.name} = {value!r}: expected a finite number")
+            if f.name not in ("g",) and value < 0:
+                raise ValueError(f"{f.name} = {value!r}: expected a non-negative value")
+            object.__setattr__(self, f.name, value)
+
+    def as_array(self) -> Array:
+        """The packed parameter vector theta : (15,) in :data:`PARAMETER_NAMES` order."""
+        return np.array([getattr(self, name) for name in PARAMETER_NAMES])
+
+
+def _unpack(theta: Array) -> tuple[Array, ...]:
+    return tuple(np.moveaxis(np.asarray(theta, dtype=float), -1, 0))
+
+
+def _square(rows: list[list[Array]]) -> Array:
+    """Assemble a (..., m, m) array from m × m entries that broadcast against each other."""
+    shape = np.broadcast_shapes(*(np.shape(x) for row in rows for x in row))
+    out = np.empty(shape + (len(rows), len(rows)))
+    for i, row in enumerate(rows):
+        for j, x in enumerate(row):
+            out[..., i, j] = x
+    return out
+
+
+def _vector(entries: list[Array]) -> Array:
+    """Assemble a (..., m) array from m entries that broadcast against each other."""
+    shape = np.broadcast_shapes(*(np.shape(x) for x in entries))
+    out = np.empty(shape + (len(entries),))
+    for i, x in enumerate(entries):
+        out[..., i] = x
+    return out
+
+
+def mass_matrix(theta: Array, q: Array) -> Array:
+    """B(q) : (..., 2, 2) of eq. 2.69 (b11, b12 = b21, b22)."""
+    a1, _a2, l1, l2, m1, m2, I1, I2, kr1, kr2, _mm1, mm2, Im1, Im2, _g = _unpack(theta)
+    c2 = np.cos(q[..., 1])
+    b11 = I1 + m1 * l1**2 + kr1**2 * Im1 + I2 + m2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2)
+    b11 = b11 + Im2 + mm2 * a1**2
+    b12 = I2 + m2 * (l2**2 + a1 * l2 * c2) + kr2 * Im2
+    b22 = I2 + m2 * l2**2 + kr2**2 * Im2
+    return _square([[b11, b12], [b12, b22]])
+
+
+def coriolis(theta: Array, q: Array, dq: Array) -> Array:
+    """C(q, q̇) : (..., 2, 2) from the seed's Christoffel symbols, h = −m_l2 a1 l2 s2."""
+    a1, _a2, _l1, l2, _m1, m2, *_ = _unpack(theta)
+    h = -m2 * a1 * l2 * np.sin(q[..., 1])
+    dq1, dq2 = dq[..., 0], dq[..., 1]
+    return _square([[h * dq2, h * (dq1 + dq2)], [-h * dq1, 0.0]])
+
+
+def gravity(theta: Array, q: Array) -> Array:
+    """g(q) : (..., 2) of §2.2."""
+    a1, _a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g = _unpack(theta)
+    c1, c12 = np.cos(q[..., 0]), np.cos(q[..., 0] + q[..., 1])
+    g2 = m2 * l2 * g * c12
+    g1 = (m1 * l1 + mm2 * a1 + m2 * a1) * g * c1 + g2
+    return _vector([g1, g2])
+
+
+def potential_energy(theta: Array, q: Array) -> Array:
+    """U(q) : (...), heights along +y from the base; g(q) = ∂U/∂q."""
+    a1, _a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g = _unpack(theta)
+    s1, s12 = np.sin(q[..., 0]), np.sin(q[..., 0] + q[..., 1])
+    return g * (m1 * l1 * s1 + (mm2 + m2) * a1 * s1 + m2 * l2 * s12)
+
+
+def parameter_vector(theta: Array) -> Array:
+    """π : (..., 8) of eq. 2.70 (first moments and inertias about the DH frames at the tips)."""
+    a1, a2, l1, l2, m1, m2, I1, I2, _kr1, _kr2, _mm1, mm2, Im1, Im2, _g = _unpack(theta)
+    return _vector(
+        [
+            m1 + mm2,
+            m1 * (l1 - a1),
+            I1 + m1 * (l1 - a1) ** 2 + Im2,
+            Im1,
+            m2,
+            m2 * (l2 - a2),
+            I2 + m2 * (l2 - a2) ** 2,
+            Im2,
+        ]
+    )
+
+
+def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
+    """Y(q, q̇, q̈) : (..., 2, 8) of eq. 2.71, so that τ = Y π (eq. 2.68).
+
+    Y depends on the geometry (a1, a2), the gear ratios and g, not on the dynamic parameters.
+    """
+    a1, a2, *_rest = _unpack(theta)
+    kr1, kr2, g = _rest[6], _rest[7], _rest[12]
+    c1, c2 = np.cos(q[..., 0]), np.cos(q[..., 1])
+    s2, c12 = np.sin(q[..., 1]), np.cos(q[..., 0] + q[..., 1])
+    dq1, dq2 = dq[..., 0], dq[..., 1]
+    dd1, dd2 = ddq[..., 0], ddq[..., 1]
+    y1 = [
+        a1**2 * dd1 + a1 * g * c1,
+        2 * a1 * dd1 + g * c1,
+        dd1,
+        kr1**2 * dd1,
+        (a1**2 + 2 * a1 * a2 * c2 + a2**2) * dd1
+        + (a1 * a2 * c2 + a2**2) * dd2
+        - 2 * a1 * a2 * s2 * dq1 * dq2
+        - a1 * a2 * s2 * dq2**2
+        + a1 * g * c1
+        + a2 * g * c12,
+        (2 * a1 * c2 + 2 * a2) * dd1
+        + (a1 * c2 + 2 * a2) * dd2
+        - 2 * a1 * s2 * dq1 * dq2
+        - a1 * s2 * dq2**2
+        + g * c12,
+        dd1 + dd2,
+        kr2 * dd2,
+    ]
+    y2 = [
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        (a1 * a2 * c2 + a2**2) * dd1 + a2**2 * dd2 + a1 * a2 * s2 * dq1**2 + a2 * g * c12,
+        (a1 * c2 + 2 * a2) * dd1 + 2 * a2 * dd2 + a1 * s2 * dq1**2 + g * c12,
+        dd1 + dd2,
+        kr2 * dd1 + kr2**2 * dd2,
+    ]
+    shape = np.broadcast_shapes(*(np.shape(x) for x in y1 + y2))
+    out = np.empty(shape + (2, 8))
+    out[..., 0, :] = _vector(y1)
+    out[..., 1, :] = _vector(y2)
+    return out
+
+
+@dataclass(frozen=True)
+class TwoLinkArm:
+    """The two-link arm as a :class:`~robustarm.models.base.Model`.
+
+    ``theta`` is ``(15,)`` for one arm or ``(B, 15)`` for a batch of arms;
+    ``q`` then broadcasts against the batch axis.
+    """
+
+    params: TwoLinkParams = field(default_factory=TwoLinkParams)
+    joint_friction: Friction = field(default_factory=Friction)
+    theta: Array = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        self.joint_friction.check_size(2)
+        object.__setattr__(self, "theta", self.params.as_array())
+
+    n = 2
+    joint_names = ("joint 1", "joint 2")
+    joint_units = ("rad", "rad")
+
+    def mass_matrix(self, q: Array) -> Array:
+        return mass_matrix(self.theta, np.asarray(q, dtype=float))
+
+    def coriolis(self, q: Array, dq: Array) -> Array:
+        return coriolis(self.theta, np.asarray(q, dtype=float), np.asarray(dq, dtype=float))
+
+    def gravity(self, q: Array) -> Array:
+        return gravity(self.theta, np.asarray(q, dtype=float))
+
+    def friction(self, dq: Array) -> Array:
+        return self.joint_friction(dq)
+
+    def potential_energy(self, q: Array) -> Array:
+        return potential_energy(self.theta, np.asarray(q, dtype=float))
+
+    def regressor(self, q: Array, dq: Array, ddq: Array) -> Array:
+        """Y : (..., 2, 8) of eq. 2.71."""
+        return regressor(self.theta, *(np.asarray(x, dtype=float) for x in (q, dq, ddq)))
+
+    def parameter_vector(self) -> Array:
+        """π : (8,) of eq. 2.70."""
+        return parameter_vector(self.theta)
+
+    def replace(self, **changes: float) -> TwoLinkArm:
+        """A copy with some parameters changed, e.g. the controller's wrong model."""
+        return TwoLinkArm(dataclasses.replace(self.params, **changes), self.joint_friction)
+

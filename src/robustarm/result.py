@@ -1,0 +1,93 @@
+"""The result of one closed-loop run: time-leading series, controller signals, a divergence flag."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robustarm.metrics import late_window, to_json, tracking_metrics
+from robustarm.models.base import Array
+
+SERIES_NAMES = ("t", "q", "dq", "q_ref", "dq_ref", "ddq_ref", "e", "de", "tau")
+
+
+@dataclass(frozen=True)
+class Result:
+    """Series sampled at t_k = k·T_s : ``t (T,)``; ``q, dq, q_ref, dq_ref, ddq_ref, tau (T, n)``.
+
+    ``tau[k]`` is the torque held over [t_k, t_{k+1}). ``signals`` maps each logged controller
+    internal (``rho``, ``V``, ``Vdot``, ``z``, ...) to its series ``(T, ...)``. A diverged run
+    keeps the samples up to the divergence, ``diverged = True`` and a ``message``.
+    """
+
+    t: Array
+    q: Array
+    dq: Array
+    q_ref: Array
+    dq_ref: Array
+    ddq_ref: Array
+    tau: Array
+    signals: dict[str, Array] = field(default_factory=dict)
+    dt_control: float = 1e-3
+    diverged: bool = False
+    message: str = ""
+
+    @property
+    def e(self) -> Array:
+        """Position error q̃ = q_d − q : (T, n)."""
+        return self.q_ref - self.q
+
+    @property
+    def de(self) -> Array:
+        """Velocity error q̃̇ = q̇_d − q̇ : (T, n)."""
+        return self.dq_ref - self.dq
+
+    def metrics(self, *, late_fraction: float = 0.5) -> dict[str, Any]:
+        """The metrics of :func:`robustarm.metrics.tracking_metrics`, plus ``diverged`` and
+        ``rho_final`` where the controller has ρ."""
+        out: dict[str, Any] = dict(tracking_metrics(self.t, self.e, self.tau,
+                                                    late_fraction=late_fraction))
+        out["diverged"] = self.diverged
+        out["message"] = self.message
+        out["t_final"] = float(self.t[-1])
+        if "rho" in self.signals:
+            out["rho_final"] = float(self.signals["rho"][-1])
+        return out
+
+    def late_mask(self, fraction: float = 0.5) -> Array:
+        return late_window(self.t, fraction)
+
+    def series(self) -> dict[str, Array]:
+        """Every series by name, as written to series.npz."""
+        base = {name: np.asarray(getattr(self, name)) for name in SERIES_NAMES}
+        clash = set(base) & set(self.signals)
+        if clash:
+            raise ValueError(f"controller signals {sorted(clash)} clash with the run's series")
+        return {**base, **self.signals}
+
+    def save(self, folder: str | Path) -> None:
+        """Write ``series.npz`` and ``metrics.json`` into an existing folder."""
+        folder = Path(folder)
+        np.savez_compressed(folder / "series.npz", **self.series())
+        text = json.dumps(to_json(self.metrics()), indent=2)
+        (folder / "metrics.json").write_text(text + "\n", encoding="utf-8")
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Result:
+        """Read a run folder written by :meth:`save` (arrays only, never pickles)."""
+        folder = Path(folder)
+        with np.load(folder / "series.npz", allow_pickle=False) as data:
+            arrays = {key: data[key] for key in data.files}
+        metrics = json.loads((folder / "metrics.json").read_text(encoding="utf-8"))
+        t = arrays["t"]
+        return cls(
+            **{name: arrays[name] for name in SERIES_NAMES if name not in ("e", "de")},
+            signals={k: v for k, v in arrays.items() if k not in SERIES_NAMES},
+            dt_control=float(t[1] - t[0]) if t.size > 1 else 1e-3,
+            diverged=bool(metrics.get("diverged", False)),
+            message=str(metrics.get("message", "")),
+        )

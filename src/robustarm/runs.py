@@ -1,0 +1,117 @@
+"""Run an experiment and write its run folder: config.toml, series.npz, metrics.json, plots.
+
+Folders are written under a temporary name beside the target and renamed into place only when
+complete, so an interrupted or failed run never leaves a half-written folder.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from robustarm.build import Experiment, build
+from robustarm.config import ConfigError, ExperimentConfig, RobustConfig, dump_experiment, to_table
+from robustarm.control import RobustInverseDynamics
+from robustarm.plots import save_plots
+from robustarm.result import Result
+from robustarm.simulate import simulate
+
+
+# Every folder robustarm writes carries this marker, so a rerun may replace it; any other
+# existing folder is left alone.
+MARKER = ".robustarm-output"
+
+
+def check_replaceable(target: Path) -> None:
+    """Raise ConfigError unless ``target`` is absent, empty, or an earlier robustarm output."""
+    if not target.exists():
+        return
+    if not target.is_dir():
+        raise ConfigError(f"--out {target}: exists and is not a folder")
+    if any(target.iterdir()) and not (target / MARKER).exists():
+        raise ConfigError(
+            f"--out {target}: exists, is not empty and was not written by robustarm; "
+            "choose a new folder"
+        )
+
+
+@contextlib.contextmanager
+def atomic_folder(target: Path) -> Iterator[Path]:
+    """Yield a fresh temporary folder that replaces ``target`` once the block succeeds."""
+    target = Path(target)
+    check_replaceable(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    try:
+        yield tmp
+        (tmp / MARKER).write_text("written by robustarm\n", encoding="utf-8")
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    tmp.chmod(0o755)  # mkdtemp makes it private; outputs are meant to be shared
+    if target.exists():
+        shutil.rmtree(target)
+    tmp.rename(target)
+
+
+def describe(experiment: Experiment) -> str:
+    """One line of the parameters a reader needs beside a plot."""
+    c = experiment.config
+    ctrl = c.controller
+    parts = [f"plant {c.plant.family} {dict(c.plant.params) or 'seed defaults'}"]
+    parts.append(f"controller's model: {dict(c.model.params) or 'exact'} ({c.model.com})")
+    gains = f"Kp={list(ctrl.Kp)} Kd={list(ctrl.Kd)}"
+    if isinstance(ctrl, RobustConfig):
+        rho = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                        for k, v in to_table(ctrl.rho).items())
+        parts.append(f"robust {gains} P={'I' if ctrl.P is None else 'given'}, ρ: {rho}, "
+                     f"ε={ctrl.epsilon:g}, V̇ from {ctrl.vdot_source}")
+    else:
+        parts.append(f"computed torque {gains}")
+    sim = c.simulation
+    parts.append(f"Ts={sim.dt_control * 1e3:g} ms, RK4×{sim.substeps}, {sim.t_final:g} s, "
+                 f"q0={list(sim.q0) if sim.q0 else 'zeros'}")
+    return "; ".join(parts)
+
+
+def resolved_config(experiment: Experiment) -> ExperimentConfig:
+    """The config with every plant parameter written out, so config.toml stands on its own."""
+    c = experiment.config
+    params = getattr(experiment.plant.model, "params", None)
+    if params is None:
+        return c
+    full = {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}
+    return dataclasses.replace(c, plant=dataclasses.replace(c.plant, params=full))
+
+
+def run_experiment(
+    config: ExperimentConfig, *, progress: Callable[[int, int], None] | None = None
+) -> tuple[Experiment, Result]:
+    """Build and simulate one experiment."""
+    experiment = build(config)
+    result = simulate(experiment.plant, experiment.controller, experiment.trajectory,
+                      progress=progress, **experiment.options)
+    return experiment, result
+
+
+def lyapunov_of(experiment: Experiment) -> np.ndarray | None:
+    """Q of the robust controller, for the sliding line in phase portraits."""
+    controller = experiment.controller
+    return controller.Q if isinstance(controller, RobustInverseDynamics) else None
+
+
+def write_run(folder: Path, experiment: Experiment, result: Result, *, title: str = "") -> None:
+    """Fill an existing folder with the run's config, series, metrics and plots."""
+    folder = Path(folder)
+    config = resolved_config(experiment)
+    (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")
+    result.save(folder)
+    notes = describe(experiment)
+    save_plots(result, folder, title=title or experiment.config.name, notes=notes,
+               Q=lyapunov_of(experiment))

@@ -1,0 +1,126 @@
+"""Controller conformance (shapes, determinism, state round-trip) and the laws' arithmetic."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from robustarm.control import (
+    AdaptiveRho,
+    BoundRho,
+    ComputedTorque,
+    FixedRho,
+    RobustInverseDynamics,
+    logged_signals,
+    unit_vector_term,
+)
+from robustarm.models import TwoLinkArm, inverse_dynamics
+from robustarm.plant import Plant
+from robustarm.trajectories import seed_reference
+
+MODEL = TwoLinkArm().replace(a1=0.5, a2=0.7)
+CONTROLLERS = {
+    "computed_torque": ComputedTorque(MODEL, [49, 68], [15, 28]),
+    "fixed": RobustInverseDynamics(MODEL, [49, 68], [15, 28], FixedRho(16)),
+    "bound": RobustInverseDynamics(MODEL, [49, 68], [15, 28], BoundRho(0.3, 5.0, 100.0, 0.2)),
+    "adaptive": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000)),
+    "adaptive_difference": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(15),
+                                                 vdot_source="difference"),
+    "layer": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000), epsilon=0.07),
+}
+PLANT = Plant(TwoLinkArm())
+
+
+def _drive(controller, steps: int = 5):
+    ref_fn = seed_reference()
+    q, dq = np.array([0.1, 0.2]), np.array([0.0, -0.3])
+    state = controller.init(q, dq, ref_fn(0.0))
+    taus, states = [], []
+    for k in range(steps):
+        t = k * 1e-3
+        oracle = (lambda tau: PLANT.acceleration(q, dq, tau)) if controller.needs_plant_acceleration else None
+        tau, state = controller(t, q, dq, ref_fn(t), state, plant_acceleration=oracle)
+        taus.append(tau)
+        states.append(state)
+        q, dq = q + 1e-3 * dq, dq + 1e-3 * PLANT.acceleration(q, dq, tau)
+    return taus, states
+
+
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_shapes_determinism_and_state(name: str) -> None:
+    controller = CONTROLLERS[name]
+    taus, states = _drive(controller)
+    taus2, states2 = _drive(controller)
+    for tau, tau2 in zip(taus, taus2, strict=True):
+        assert tau.shape == (2,) and np.all(np.isfinite(tau))
+        np.testing.assert_array_equal(tau, tau2)
+    # The state is an immutable value: logging it and replaying from it is exact.
+    assert dataclasses.is_dataclass(states[-1])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        states[-1].__setattr__(next(iter(logged_signals(states[-1]))), 0)
+    for a, b in zip(states, states2, strict=True):
+        for key, value in logged_signals(a).items():
+            np.testing.assert_array_equal(value, logged_signals(b)[key])
+
+
+def test_computed_torque_is_inverse_dynamics_of_y() -> None:
+    arm = TwoLinkArm()
+    ct = ComputedTorque(arm, [49, 64], [28, 48])
+    ref = seed_reference()(0.4)
+    q, dq = np.array([0.5, 1.0]), np.array([0.2, -0.1])
+    tau, state = ct(0.4, q, dq, ref, ct.init(q, dq, ref))
+    y = ref.ddq + np.diag([28, 48]) @ (ref.dq - dq) + np.diag([49, 64]) @ (ref.q - q)
+    np.testing.assert_allclose(state.y, y)
+    np.testing.assert_allclose(tau, inverse_dynamics(arm, q, dq, y))
+
+
+def test_unit_vector_and_boundary_layer() -> None:
+    z = np.array([0.03, -0.04])  # ‖z‖ = 0.05
+    np.testing.assert_allclose(unit_vector_term(z, 10.0, 0.0), 10 * z / 0.05)  # eq. 3.26
+    np.testing.assert_allclose(unit_vector_term(z, 10.0, 0.07), 10 * z / 0.07)  # inside the layer
+    np.testing.assert_allclose(unit_vector_term(z, 10.0, 0.01), 10 * z / 0.05)  # outside
+    np.testing.assert_array_equal(unit_vector_term(np.zeros(2), 10.0, 0.0), [0, 0])
+    assert np.linalg.norm(unit_vector_term(z, 7.0, 0.0)) == pytest.approx(7.0)
+
+
+def test_rho_laws() -> None:
+    adaptive = AdaptiveRho(rate=1000, rho0=2.0)
+    assert adaptive.initial() == 2.0
+    assert adaptive.update(2.0, xi_norm=1, K_norm=1, Vdot=0.5, dt=1e-3) == pytest.approx(3.0)
+    assert adaptive.update(2.0, xi_norm=1, K_norm=1, Vdot=-0.5, dt=1e-3) == 2.0
+    bound = BoundRho(alpha=0.5, Q_M=2.0, Phi=10.0, B_M=0.1)
+    # eq. 3.34: (α Q_M + α‖K‖‖ξ‖ + B_M Φ) / (1 − α)
+    assert bound.update(0, xi_norm=2.0, K_norm=3.0, Vdot=0, dt=0) == pytest.approx(
+        (0.5 * 2 + 0.5 * 3 * 2 + 0.1 * 10) / 0.5)
+    with pytest.raises(ValueError, match="alpha"):
+        BoundRho(alpha=1.0, Q_M=1, Phi=1, B_M=1)
+
+
+def test_vdot_from_plant_acceleration_matches_the_definition() -> None:
+    c = CONTROLLERS["adaptive"]
+    ref_fn = seed_reference()
+    q, dq = np.array([0.1, 0.2]), np.array([0.3, -0.3])
+    state = c.init(q, dq, ref_fn(0.0))
+    ref = ref_fn(0.0)
+    tau, state = c(0.0, q, dq, ref, state, plant_acceleration=lambda u: PLANT.acceleration(q, dq, u))
+    # V̇ = 2 ξᵀ Q ξ̇ with ξ̇ = [q̃̇; q̈_d − q̈] under the torque of the current ρ (here ρ(0) = 0).
+    xi = np.concatenate([ref.q - q, ref.dq - dq])
+    tau0 = inverse_dynamics(MODEL, q, dq, ref.ddq + np.diag([15, 28]) @ xi[2:]
+                            + np.diag([49, 68]) @ xi[:2])
+    xi_dot = np.concatenate([xi[2:], ref.ddq - PLANT.acceleration(q, dq, tau0)])
+    assert state.Vdot == pytest.approx(2 * xi @ c.Q @ xi_dot)
+    assert state.V == pytest.approx(xi @ c.Q @ xi)
+    np.testing.assert_allclose(state.z, (c.Q @ xi)[2:])
+    with pytest.raises(ValueError, match="plant_acceleration"):
+        c(0.001, q, dq, ref, state)
+
+
+def test_bad_gains_are_rejected() -> None:
+    with pytest.raises(ValueError, match="Kp"):
+        ComputedTorque(MODEL, [49, -1], [15, 28])
+    with pytest.raises(ValueError, match="Kd"):
+        ComputedTorque(MODEL, [49, 68], [15, 28, 3])
+    with pytest.raises(ValueError, match="epsilon"):
+        RobustInverseDynamics(MODEL, [49, 68], [15, 28], FixedRho(1), epsilon=-1)
