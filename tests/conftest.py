@@ -14,9 +14,7 @@ def rng() -> np.random.Generator:
 @pytest.fixture
 def motors_on() -> TwoLinkArm:
     """The two-link arm with the motors of the issue's test: k_r = 100, m_m = 5, I_m = 0.01."""
-    return TwoLinkArm(
-        TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)
-    )
+    return TwoLinkArm(TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01))
 
 
 @pytest.fixture

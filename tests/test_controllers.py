@@ -26,11 +26,16 @@ CONTROLLERS = {
     "fixed": RobustInverseDynamics(MODEL, [49, 68], [15, 28], FixedRho(16)),
     "bound": RobustInverseDynamics(MODEL, [49, 68], [15, 28], BoundRho(0.3, 5.0, 100.0, 0.2)),
     "adaptive": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000)),
-    "adaptive_difference": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(15),
-                                                 vdot_source="difference"),
+    "adaptive_difference": RobustInverseDynamics(
+        MODEL, [49, 68], [15, 28], AdaptiveRho(15), vdot_source="difference"
+    ),
     "layer": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000), epsilon=0.07),
 }
 PLANT = Plant(TwoLinkArm())
+
+
+def _oracle(q, dq):
+    return lambda tau: PLANT.acceleration(q, dq, tau)
 
 
 def _drive(controller, steps: int = 5):
@@ -40,7 +45,7 @@ def _drive(controller, steps: int = 5):
     taus, states = [], []
     for k in range(steps):
         t = k * 1e-3
-        oracle = (lambda tau: PLANT.acceleration(q, dq, tau)) if controller.needs_plant_acceleration else None
+        oracle = _oracle(q, dq) if controller.needs_plant_acceleration else None
         tau, state = controller(t, q, dq, ref_fn(t), state, plant_acceleration=oracle)
         taus.append(tau)
         states.append(state)
@@ -93,7 +98,8 @@ def test_rho_laws() -> None:
     bound = BoundRho(alpha=0.5, Q_M=2.0, Phi=10.0, B_M=0.1)
     # eq. 3.34: (α Q_M + α‖K‖‖ξ‖ + B_M Φ) / (1 − α)
     assert bound.update(0, xi_norm=2.0, K_norm=3.0, Vdot=0, dt=0) == pytest.approx(
-        (0.5 * 2 + 0.5 * 3 * 2 + 0.1 * 10) / 0.5)
+        (0.5 * 2 + 0.5 * 3 * 2 + 0.1 * 10) / 0.5
+    )
     with pytest.raises(ValueError, match="alpha"):
         BoundRho(alpha=1.0, Q_M=1, Phi=1, B_M=1)
 
@@ -104,14 +110,17 @@ def test_vdot_from_plant_acceleration_matches_the_definition() -> None:
     q, dq = np.array([0.1, 0.2]), np.array([0.3, -0.3])
     state = c.init(q, dq, ref_fn(0.0))
     ref = ref_fn(0.0)
-    tau, state = c(0.0, q, dq, ref, state, plant_acceleration=lambda u: PLANT.acceleration(q, dq, u))
+    _tau, state = c(
+        0.0, q, dq, ref, state, plant_acceleration=lambda u: PLANT.acceleration(q, dq, u)
+    )
     # V̇ = 2 ξᵀ Q ξ̇ with ξ̇ = [q̃̇; q̈_d − q̈] under the torque of the current ρ (here ρ(0) = 0).
     xi = np.concatenate([ref.q - q, ref.dq - dq])
-    tau0 = inverse_dynamics(MODEL, q, dq, ref.ddq + np.diag([15, 28]) @ xi[2:]
-                            + np.diag([49, 68]) @ xi[:2])
+    tau0 = inverse_dynamics(
+        MODEL, q, dq, ref.ddq + np.diag([15, 28]) @ xi[2:] + np.diag([49, 68]) @ xi[:2]
+    )
     xi_dot = np.concatenate([xi[2:], ref.ddq - PLANT.acceleration(q, dq, tau0)])
     assert state.Vdot == pytest.approx(2 * xi @ c.Q @ xi_dot)
-    assert state.V == pytest.approx(xi @ c.Q @ xi)
+    assert pytest.approx(xi @ c.Q @ xi) == state.V
     np.testing.assert_allclose(state.z, (c.Q @ xi)[2:])
     with pytest.raises(ValueError, match="plant_acceleration"):
         c(0.001, q, dq, ref, state)

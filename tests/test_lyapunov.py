@@ -6,12 +6,14 @@ import pytest
 from robustarm.control import error_system, lyapunov_matrix
 
 # The seed's printed Q (§3.2.2), from MATLAB's lyap(H_TILDA', P).
-SEED_Q = np.array([
-    [1.8197, 0, 0.0102, 0],
-    [0, 1.4380, 0, 0.0074],
-    [0.0102, 0, 0.0340, 0],
-    [0, 0.0074, 0, 0.0181],
-])
+SEED_Q = np.array(
+    [
+        [1.8197, 0, 0.0102, 0],
+        [0, 1.4380, 0, 0.0074],
+        [0.0102, 0, 0.0340, 0],
+        [0, 0.0074, 0, 0.0181],
+    ]
+)
 
 
 def test_q_matches_the_seed() -> None:

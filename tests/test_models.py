@@ -13,17 +13,32 @@ from robustarm.models import (
     forward_dynamics,
     inverse_dynamics,
     mass_matrix_rate,
+    two_link,
 )
-from robustarm.models import two_link
 from robustarm.models.checks import check_model
 
 MODELS = {
     "seed": TwoLinkArm(),
     "motors": TwoLinkArm(TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)),
     "wrong": TwoLinkArm().replace(a1=0.5, a2=0.7),
-    "odd": TwoLinkArm(TwoLinkParams(a1=0.3, a2=0.8, l1=0.1, l2=0.6, m_l1=2, m_l2=7, I_l1=0.1,
-                                    I_l2=0.3, k_r1=5, k_r2=20, m_m1=1, m_m2=2, I_m1=1e-3,
-                                    I_m2=2e-3)),
+    "odd": TwoLinkArm(
+        TwoLinkParams(
+            a1=0.3,
+            a2=0.8,
+            l1=0.1,
+            l2=0.6,
+            m_l1=2,
+            m_l2=7,
+            I_l1=0.1,
+            I_l2=0.3,
+            k_r1=5,
+            k_r2=20,
+            m_m1=1,
+            m_m2=2,
+            I_m1=1e-3,
+            I_m2=2e-3,
+        )
+    ),
 }
 
 
@@ -34,8 +49,11 @@ def test_conformance(name: str, rng: np.random.Generator) -> None:
 
 
 def _random_state(rng: np.random.Generator, size: int = 50) -> tuple[np.ndarray, ...]:
-    return (rng.uniform(-np.pi, np.pi, (size, 2)), rng.normal(0, 2, (size, 2)),
-            rng.normal(0, 3, (size, 2)))
+    return (
+        rng.uniform(-np.pi, np.pi, (size, 2)),
+        rng.normal(0, 2, (size, 2)),
+        rng.normal(0, 3, (size, 2)),
+    )
 
 
 def test_regressor_times_parameters_is_torque(motors_on: TwoLinkArm, rng) -> None:
@@ -93,8 +111,14 @@ def test_gravity_acts_along_minus_y() -> None:
 def test_gravity_is_gradient_of_potential(motors_on, rng) -> None:
     q = rng.uniform(-np.pi, np.pi, (20, 2))
     h = 1e-6
-    grad = np.stack([(motors_on.potential_energy(q + h * e) - motors_on.potential_energy(q - h * e))
-                     / (2 * h) for e in np.eye(2)], axis=-1)
+    grad = np.stack(
+        [
+            (motors_on.potential_energy(q + h * e) - motors_on.potential_energy(q - h * e))
+            / (2 * h)
+            for e in np.eye(2)
+        ],
+        axis=-1,
+    )
     np.testing.assert_allclose(grad, motors_on.gravity(q), rtol=1e-7, atol=1e-6)
 
 

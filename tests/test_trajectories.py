@@ -12,17 +12,20 @@ def _numeric_derivative(f, t: np.ndarray, h: float = 1e-5) -> np.ndarray:
 
 @pytest.mark.parametrize(
     "trajectory",
-    [seed_reference(), Sinusoid((0.1, 0.2, 0.3), (1.0, -0.5, 2.0), (3.0, 1.0, 0.5), (0.1, 0, 2)),
-     Quintic((0.5, 1.5, 3.0), ((0, 0), (1, -1), (0.5, 2)))],
+    [
+        seed_reference(),
+        Sinusoid((0.1, 0.2, 0.3), (1.0, -0.5, 2.0), (3.0, 1.0, 0.5), (0.1, 0, 2)),
+        Quintic((0.5, 1.5, 3.0), ((0, 0), (1, -1), (0.5, 2))),
+    ],
 )
 def test_derivatives_are_consistent(trajectory) -> None:
     t = np.linspace(0.013, 3.987, 97)  # away from the quintic's waypoints, where jerk jumps
     ref = trajectory(t)
     assert ref.q.shape == (97, trajectory.n)
-    np.testing.assert_allclose(_numeric_derivative(lambda s: trajectory(s).q, t), ref.dq,
-                               atol=1e-6)
-    np.testing.assert_allclose(_numeric_derivative(lambda s: trajectory(s).dq, t), ref.ddq,
-                               atol=1e-5)
+    np.testing.assert_allclose(_numeric_derivative(lambda s: trajectory(s).q, t), ref.dq, atol=1e-6)
+    np.testing.assert_allclose(
+        _numeric_derivative(lambda s: trajectory(s).dq, t), ref.ddq, atol=1e-5
+    )
 
 
 def test_seed_reference_values() -> None:

@@ -64,8 +64,13 @@ def _parser() -> argparse.ArgumentParser:
     reproduce.add_argument(
         "figures", nargs="*", metavar="NAME", help="figures to make (default: all); see --list"
     )
-    reproduce.add_argument("--out", type=Path, default=Path("out"), metavar="DIR",
-                           help="output folder (default: ./out)")
+    reproduce.add_argument(
+        "--out",
+        type=Path,
+        default=Path("out"),
+        metavar="DIR",
+        help="output folder (default: ./out)",
+    )
     reproduce.add_argument("--list", action="store_true", help="list the figures and exit")
 
     info = sub.add_parser(

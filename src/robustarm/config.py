@@ -195,8 +195,10 @@ def _describe(annotation: Any) -> str:
         return "one of " + ", ".join(repr(a) for a in typing.get_args(annotation))
     if origin is tuple:
         inner = typing.get_args(annotation)[0]
-        return "a matrix (list of lists of numbers)" if typing.get_origin(inner) is tuple else (
-            "a list of numbers"
+        return (
+            "a matrix (list of lists of numbers)"
+            if typing.get_origin(inner) is tuple
+            else ("a list of numbers")
         )
     if origin is dict:
         return "a table of numbers"
@@ -228,11 +230,18 @@ def _value(annotation: Any, value: Any, path: str) -> Any:
         options = [a for a in typing.get_args(annotation) if a is not type(None)]
         if all(dataclasses.is_dataclass(a) for a in options):
             return _tagged(options, value, path)
+        if len(options) == 1:
+            return _value(options[0], value, path)
+        errors = []
         for option in options:
             try:
                 return _value(option, value, path)
-            except ConfigError:
-                continue
+            except ConfigError as exc:
+                errors.append(str(exc))
+        # The option that got deepest into the value (longest key path) explains it best.
+        deepest = max(errors, key=lambda message: len(message.split(" ", 1)[0]))
+        if deepest.split(" ", 1)[0] != path:
+            raise ConfigError(deepest)
         raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
     if annotation is float:
         return _number(value, path)

@@ -26,7 +26,11 @@ def describe_experiment(config: ExperimentConfig) -> str:
     Kp, Kd = controller.Kp, controller.Kd  # type: ignore[attr-defined]
     np.set_printoptions(precision=4, suppress=True, linewidth=100)
     H_tilde, _ = error_system(Kp, Kd)
-    P = controller.P if isinstance(controller, RobustInverseDynamics) else np.eye(2 * len(Kp))
+    P = (
+        np.asarray(controller.P)
+        if isinstance(controller, RobustInverseDynamics)
+        else np.eye(2 * len(Kp))
+    )
     lines = [f"experiment {config.name}: {config.controller.type}", ""]
     lines += ["Lyapunov matrix Q (H̃ᵀQ + QH̃ = −P, eq. 3.24):", str(lyapunov_matrix(Kp, Kd, P))]
     lines += ["", "eigenvalues of H̃ = [[0, I], [−K_P, −K_D]]:", str(np.linalg.eigvals(H_tilde))]

@@ -1,24 +1,27 @@
 """Plots of a run, in one style: SI units on every axis, joint names in legends, colour-blind-safe
-colours (Okabe–Ito), readable at 100 % on a laptop screen. No display is needed (Agg)."""
+colours (Okabe–Ito), readable at 100 % on a laptop screen.
+
+Figures are built with matplotlib's object API (no pyplot), so no display or backend choice is
+needed and the user's pyplot state is never touched."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import matplotlib
+import numpy as np
+from cycler import cycler
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-
-from robustarm.models.base import Array  # noqa: E402
-from robustarm.result import Result  # noqa: E402
+from robustarm.models.base import Array
+from robustarm.result import Result
 
 OKABE_ITO = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
-plt.rcParams.update({"axes.prop_cycle": matplotlib.cycler(color=OKABE_ITO), "font.size": 10})
+# Applied per figure (plt.rc_context), never to the user's global matplotlib settings.
+STYLE: dict[str, Any] = {"axes.prop_cycle": cycler(color=OKABE_ITO), "font.size": 10}
 
 
 def _joint_names(result: Result) -> list[str]:
@@ -69,9 +72,17 @@ def plot_phase(result: Result, ax: Axes, Q: Array | None = None) -> None:
             others = np.delete(row, [i, n + i])
             if np.allclose(others, 0.0) and row[n + i] != 0:
                 span = np.linspace(result.e[:, i].min(), result.e[:, i].max(), 2)
-                ax.plot(span, -row[i] / row[n + i] * span, ls="--", color=color,
-                        label=f"sliding line $z_{i + 1} = 0$")
-    ax.set(xlabel="position error $\\tilde q$ [rad]", ylabel="velocity error $\\dot{\\tilde q}$ [rad/s]")
+                ax.plot(
+                    span,
+                    -row[i] / row[n + i] * span,
+                    ls="--",
+                    color=color,
+                    label=f"sliding line $z_{i + 1} = 0$",
+                )
+    ax.set(
+        xlabel="position error $\\tilde q$ [rad]",
+        ylabel="velocity error $\\dot{\\tilde q}$ [rad/s]",
+    )
     ax.legend()
 
 
@@ -91,13 +102,24 @@ def available_plots(result: Result) -> list[str]:
     return kinds
 
 
-def figure(kind: str, result: Result, *, title: str = "", notes: str = "",
-           Q: Array | None = None) -> Figure:
-    """One plot of a run as a figure with a title (e.g. the seed's caption) and a footnote."""
+def figure(
+    kind: str, result: Result, *, title: str = "", notes: str = "", Q: Array | None = None
+) -> Figure:
+    """One plot of a run as a figure with a title (e.g. the seed's caption) and a footnote.
+
+    kind : one of :data:`PLOTS`; Q : the robust law's Lyapunov matrix, for the sliding lines
+    of the phase portrait.
+    """
+    with matplotlib.rc_context(STYLE):  # type: ignore[arg-type]
+        return _draw(kind, result, title, notes, Q)
+
+
+def _draw(kind: str, result: Result, title: str, notes: str, Q: Array | None) -> Figure:
     if kind == "torque":
         # The first samples after a large initial error dwarf the chattering: a second panel
         # zooms on the last half second, where the switching (or its absence) is visible.
-        fig, (ax, zoom) = plt.subplots(2, 1, figsize=(8, 6.4), layout="constrained")
+        fig = Figure(figsize=(8, 6.4), layout="constrained")
+        ax, zoom = fig.subplots(2, 1)
         plot_torque(result, ax)
         late = result.t >= result.t[-1] - 0.5
         for i in range(result.tau.shape[1]):
@@ -105,7 +127,8 @@ def figure(kind: str, result: Result, *, title: str = "", notes: str = "",
         zoom.set(xlabel="time t [s]", ylabel="u [N·m]", title="zoom: the last 0.5 s")
         zoom.grid(True, alpha=0.3)
     else:
-        fig, ax = plt.subplots(figsize=(8, 4.8), layout="constrained")
+        fig = Figure(figsize=(8, 4.8), layout="constrained")
+        ax = fig.subplots()
         if kind == "phase":
             plot_phase(result, ax, Q)
         else:
@@ -121,14 +144,14 @@ def figure(kind: str, result: Result, *, title: str = "", notes: str = "",
     return fig
 
 
-def save_plots(result: Result, folder: Path, *, title: str = "", notes: str = "",
-               Q: Array | None = None) -> list[Path]:
+def save_plots(
+    result: Result, folder: Path, *, title: str = "", notes: str = "", Q: Array | None = None
+) -> list[Path]:
     """Write every available plot of a run as ``<kind>.png`` into ``folder``."""
     paths = []
     for kind in available_plots(result):
         fig = figure(kind, result, title=title, notes=notes, Q=Q)
         path = folder / f"{kind}.png"
         fig.savefig(path, dpi=110)
-        plt.close(fig)
         paths.append(path)
     return paths

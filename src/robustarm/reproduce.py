@@ -7,7 +7,6 @@ from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 from tqdm import tqdm
 
@@ -44,10 +43,14 @@ def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
         experiment, result = runs[fig_spec.experiment]
         with atomic_folder(out / name) as folder:
             notes = describe(experiment) + ". " + experiment.config.notes
-            fig = figure(fig_spec.plot, result, title=fig_spec.caption, notes=notes,
-                         Q=lyapunov_of(experiment))
+            fig = figure(
+                fig_spec.plot,
+                result,
+                title=fig_spec.caption,
+                notes=notes,
+                Q=lyapunov_of(experiment),
+            )
             fig.savefig(folder / f"{name}.png", dpi=110)
-            plt.close(fig)
             run_folder = folder / fig_spec.experiment
             run_folder.mkdir()
             write_run(run_folder, experiment, result, title=fig_spec.caption)
@@ -61,9 +64,11 @@ def metrics_table(rows: list[dict[str, Any]]) -> str:
     def joints(values: Any, fmt: str) -> str:
         return " ".join(format(v, fmt) for v in np.atleast_1d(values))
 
-    header = (f"{'figure':8s} {'experiment':28s} {'late RMS e [rad]':>18s} "
-              f"{'late max |e| [rad]':>19s} {'max |u| [N·m]':>16s} {'TV(u) [N·m]':>20s} "
-              f"{'rho_final':>9s}")
+    header = (
+        f"{'figure':8s} {'experiment':28s} {'late RMS e [rad]':>18s} "
+        f"{'late max |e| [rad]':>19s} {'max |u| [N·m]':>16s} {'TV(u) [N·m]':>20s} "
+        f"{'rho_final':>9s}"
+    )
     lines = [header, "-" * len(header)]
     for row in rows:
         rho = f"{row['rho_final']:9.4g}" if "rho_final" in row else f"{'-':>9s}"

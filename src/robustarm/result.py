@@ -49,8 +49,9 @@ class Result:
     def metrics(self, *, late_fraction: float = 0.5) -> dict[str, Any]:
         """The metrics of :func:`robustarm.metrics.tracking_metrics`, plus ``diverged`` and
         ``rho_final`` where the controller has ρ."""
-        out: dict[str, Any] = dict(tracking_metrics(self.t, self.e, self.tau,
-                                                    late_fraction=late_fraction))
+        out: dict[str, Any] = dict(
+            tracking_metrics(self.t, self.e, self.tau, late_fraction=late_fraction)
+        )
         out["diverged"] = self.diverged
         out["message"] = self.message
         out["t_final"] = float(self.t[-1])
@@ -72,7 +73,7 @@ class Result:
     def save(self, folder: str | Path) -> None:
         """Write ``series.npz`` and ``metrics.json`` into an existing folder."""
         folder = Path(folder)
-        np.savez_compressed(folder / "series.npz", **self.series())
+        np.savez_compressed(folder / "series.npz", **self.series())  # type: ignore[arg-type]
         text = json.dumps(to_json(self.metrics()), indent=2)
         (folder / "metrics.json").write_text(text + "\n", encoding="utf-8")
 

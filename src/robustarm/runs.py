@@ -22,7 +22,6 @@ from robustarm.plots import save_plots
 from robustarm.result import Result
 from robustarm.simulate import simulate
 
-
 # Every folder robustarm writes carries this marker, so a rerun may replace it; any other
 # existing folder is left alone.
 MARKER = ".robustarm-output"
@@ -68,15 +67,21 @@ def describe(experiment: Experiment) -> str:
     parts.append(f"controller's model: {dict(c.model.params) or 'exact'} ({c.model.com})")
     gains = f"Kp={list(ctrl.Kp)} Kd={list(ctrl.Kd)}"
     if isinstance(ctrl, RobustConfig):
-        rho = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-                        for k, v in to_table(ctrl.rho).items())
-        parts.append(f"robust {gains} P={'I' if ctrl.P is None else 'given'}, ρ: {rho}, "
-                     f"ε={ctrl.epsilon:g}, V̇ from {ctrl.vdot_source}")
+        rho = ", ".join(
+            f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+            for k, v in to_table(ctrl.rho).items()
+        )
+        parts.append(
+            f"robust {gains} P={'I' if ctrl.P is None else 'given'}, ρ: {rho}, "
+            f"ε={ctrl.epsilon:g}, V̇ from {ctrl.vdot_source}"
+        )
     else:
         parts.append(f"computed torque {gains}")
     sim = c.simulation
-    parts.append(f"Ts={sim.dt_control * 1e3:g} ms, RK4×{sim.substeps}, {sim.t_final:g} s, "
-                 f"q0={list(sim.q0) if sim.q0 else 'zeros'}")
+    parts.append(
+        f"Ts={sim.dt_control * 1e3:g} ms, RK4×{sim.substeps}, {sim.t_final:g} s, "
+        f"q0={list(sim.q0) if sim.q0 else 'zeros'}"
+    )
     return "; ".join(parts)
 
 
@@ -95,8 +100,13 @@ def run_experiment(
 ) -> tuple[Experiment, Result]:
     """Build and simulate one experiment."""
     experiment = build(config)
-    result = simulate(experiment.plant, experiment.controller, experiment.trajectory,
-                      progress=progress, **experiment.options)
+    result = simulate(
+        experiment.plant,
+        experiment.controller,
+        experiment.trajectory,
+        progress=progress,
+        **experiment.options,
+    )
     return experiment, result
 
 
@@ -113,5 +123,10 @@ def write_run(folder: Path, experiment: Experiment, result: Result, *, title: st
     (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")
     result.save(folder)
     notes = describe(experiment)
-    save_plots(result, folder, title=title or experiment.config.name, notes=notes,
-               Q=lyapunov_of(experiment))
+    save_plots(
+        result,
+        folder,
+        title=title or experiment.config.name,
+        notes=notes,
+        Q=lyapunov_of(experiment),
+    )

@@ -39,7 +39,13 @@ def check_options(t_final: float, dt_control: float, substeps: int, bound: float
 
 
 def _acceleration_oracle(plant: Plant, q: Array, dq: Array) -> Callable[[Array], Array]:
+    """τ ↦ the true plant's q̈ at the state (q, q̇): the privileged signal for V̇."""
     return lambda tau: plant.acceleration(q, dq, tau)
+
+
+def _held_dynamics(plant: Plant, tau: Array) -> Callable[[Array], Array]:
+    """x ↦ ẋ with the torque held (zero-order hold)."""
+    return lambda x: plant.state_derivative(x, tau)
 
 
 def simulate(
@@ -70,8 +76,9 @@ def simulate(
         raise ValueError(f"q0 and dq0 must each have {n} values")
     h = dt_control / substeps
     state = controller.init(q, dq, trajectory(0.0))
-    rows: dict[str, list[Any]] = {key: [] for key in ("t", "q", "dq", "q_ref", "dq_ref",
-                                                      "ddq_ref", "tau")}
+    rows: dict[str, list[Any]] = {
+        key: [] for key in ("t", "q", "dq", "q_ref", "dq_ref", "ddq_ref", "tau")
+    }
     signals: dict[str, list[Any]] = {}
     diverged, message = False, ""
     with np.errstate(all="ignore"):  # a diverging run is reported, not warned about
@@ -79,10 +86,19 @@ def simulate(
             t = k * dt_control
             ref = trajectory(t)
             # The privileged signal: the true plant's q̈ at this sample for a candidate torque.
-            oracle = _acceleration_oracle(plant, q, dq) if controller.needs_plant_acceleration else None
+            oracle = (
+                _acceleration_oracle(plant, q, dq) if controller.needs_plant_acceleration else None
+            )
             tau, state = controller(t, q, dq, ref, state, plant_acceleration=oracle)
-            for key, value in (("t", t), ("q", q), ("dq", dq), ("q_ref", ref.q),
-                               ("dq_ref", ref.dq), ("ddq_ref", ref.ddq), ("tau", tau)):
+            for key, value in (
+                ("t", t),
+                ("q", q),
+                ("dq", dq),
+                ("q_ref", ref.q),
+                ("dq_ref", ref.dq),
+                ("ddq_ref", ref.ddq),
+                ("tau", tau),
+            ):
                 rows[key].append(value)
             for key, value in logged_signals(state).items():
                 signals.setdefault(key, []).append(value)
@@ -93,16 +109,19 @@ def simulate(
                 break
             tau_held = np.asarray(tau, dtype=float)
             x = np.concatenate([q, dq])
+            dynamics = _held_dynamics(plant, tau_held)
             for _ in range(substeps):
-                x = rk4_step(lambda x_: plant.state_derivative(x_, tau_held), x, h)
+                x = rk4_step(dynamics, x, h)
             t_next = (k + 1) * dt_control
             if not np.all(np.isfinite(x)):
                 diverged, message = True, f"diverged at t = {t_next:.4f} s: the state is not finite"
                 break
             if np.abs(x).max() > divergence_bound:
                 diverged = True
-                message = (f"diverged at t = {t_next:.4f} s: |state| exceeded the bound "
-                           f"{divergence_bound:g}")
+                message = (
+                    f"diverged at t = {t_next:.4f} s: |state| exceeded the bound "
+                    f"{divergence_bound:g}"
+                )
                 break
             q, dq = x[:n], x[n:]
             if progress is not None and (k + 1) % 1000 == 0:

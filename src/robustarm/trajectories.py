@@ -111,7 +111,7 @@ class Hold:
         return len(self.position)
 
     def __call__(self, t: float | Array) -> Reference:
-        shape = np.shape(t) + (self.n,)
+        shape = (*np.shape(t), self.n)
         q = np.broadcast_to(np.asarray(self.position), shape).copy()
         return Reference(q=q, dq=np.zeros(shape), ddq=np.zeros(shape))
 

@@ -22,12 +22,14 @@ import numpy as np
 from robustarm.models.base import Array, Model, bias_forces
 from robustarm.trajectories import Reference
 
-
 PlantAcceleration = Callable[[Array], Array]
 
 
 class Controller(Protocol):
-    needs_plant_acceleration: bool
+    @property
+    def needs_plant_acceleration(self) -> bool:
+        """Whether the controller reads the privileged ``plant_acceleration`` signal."""
+        ...
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> Any: ...
 

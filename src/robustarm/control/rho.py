@@ -13,8 +13,9 @@ from typing import Protocol
 class RhoLaw(Protocol):
     def initial(self) -> float: ...
 
-    def update(self, rho: float, *, xi_norm: float, K_norm: float, Vdot: float, dt: float) -> float:
-        ...
+    def update(
+        self, rho: float, *, xi_norm: float, K_norm: float, Vdot: float, dt: float
+    ) -> float: ...
 
 
 @dataclass(frozen=True)

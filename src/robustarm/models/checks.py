@@ -63,8 +63,11 @@ class ConformanceReport:
 
     def failures(self, *, tol: float = 1e-8, energy_tol: float = 1e-6) -> list[str]:
         """The names of the checks that fail (relative tolerances)."""
-        failed = [name for name in ("symmetry_error", "skew_error", "christoffel_error",
-                                    "inverse_error") if getattr(self, name) > tol]
+        failed = [
+            name
+            for name in ("symmetry_error", "skew_error", "christoffel_error", "inverse_error")
+            if getattr(self, name) > tol
+        ]
         if self.energy_drift > energy_tol:
             failed.append("energy_drift")
         if not self.min_eigenvalue > 0:
@@ -106,8 +109,10 @@ def check_model(
     e0 = total_energy(free, x[:, :n], x[:, n:])
 
     def f(x_: Array) -> Array:
-        return np.concatenate([x_[:, n:], forward_dynamics(free, x_[:, :n], x_[:, n:],
-                                                           np.zeros((x_.shape[0], n)))], axis=-1)
+        return np.concatenate(
+            [x_[:, n:], forward_dynamics(free, x_[:, :n], x_[:, n:], np.zeros((x_.shape[0], n)))],
+            axis=-1,
+        )
 
     for _ in range(round(energy_duration / energy_step)):
         x = rk4_step(f, x, energy_step)

@@ -11,6 +11,7 @@ kernels can be compiled later; :class:`TwoLinkArm` wraps them.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -68,20 +69,20 @@ def _unpack(theta: Array) -> tuple[Array, ...]:
     return tuple(np.moveaxis(np.asarray(theta, dtype=float), -1, 0))
 
 
-def _square(rows: list[list[Array]]) -> Array:
+def _square(rows: Sequence[Sequence[Array | float]]) -> Array:
     """Assemble a (..., m, m) array from m × m entries that broadcast against each other."""
     shape = np.broadcast_shapes(*(np.shape(x) for row in rows for x in row))
-    out = np.empty(shape + (len(rows), len(rows)))
+    out = np.empty((*shape, len(rows), len(rows)))
     for i, row in enumerate(rows):
         for j, x in enumerate(row):
             out[..., i, j] = x
     return out
 
 
-def _vector(entries: list[Array]) -> Array:
+def _vector(entries: Sequence[Array | float]) -> Array:
     """Assemble a (..., m) array from m entries that broadcast against each other."""
     shape = np.broadcast_shapes(*(np.shape(x) for x in entries))
-    out = np.empty(shape + (len(entries),))
+    out = np.empty((*shape, len(entries)))
     for i, x in enumerate(entries):
         out[..., i] = x
     return out
@@ -150,7 +151,7 @@ def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
     s2, c12 = np.sin(q[..., 1]), np.cos(q[..., 0] + q[..., 1])
     dq1, dq2 = dq[..., 0], dq[..., 1]
     dd1, dd2 = ddq[..., 0], ddq[..., 1]
-    y1 = [
+    y1: list[Array | float] = [
         a1**2 * dd1 + a1 * g * c1,
         2 * a1 * dd1 + g * c1,
         dd1,
@@ -169,7 +170,7 @@ def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
         dd1 + dd2,
         kr2 * dd2,
     ]
-    y2 = [
+    y2: list[Array | float] = [
         0.0,
         0.0,
         0.0,
@@ -180,7 +181,7 @@ def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
         kr2 * dd1 + kr2**2 * dd2,
     ]
     shape = np.broadcast_shapes(*(np.shape(x) for x in y1 + y2))
-    out = np.empty(shape + (2, 8))
+    out = np.empty((*shape, 2, 8))
     out[..., 0, :] = _vector(y1)
     out[..., 1, :] = _vector(y2)
     return out
@@ -232,4 +233,3 @@ class TwoLinkArm:
     def replace(self, **changes: float) -> TwoLinkArm:
         """A copy with some parameters changed, e.g. the controller's wrong model."""
         return TwoLinkArm(dataclasses.replace(self.params, **changes), self.joint_friction)
-

@@ -1,0 +1,126 @@
+"""The command line end to end, as a user runs it (a subprocess per command)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from robustarm.metrics import METRIC_NAMES
+
+
+def robustarm(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "robustarm", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_help_everywhere() -> None:
+    for command in ([], ["run"], ["reproduce"], ["info"]):
+        out = robustarm(*command, "--help")
+        assert out.returncode == 0, out.stderr
+        assert "usage: robustarm" in out.stdout
+
+
+def test_run_writes_the_run_folder(tmp_path) -> None:
+    out = robustarm(
+        "run",
+        "seed_adaptive_k1000",
+        "--out",
+        str(tmp_path / "run"),
+        "--set",
+        "simulation.t_final=0.5",
+        "--set",
+        "controller.epsilon=0.07",
+    )
+    assert out.returncode == 0, out.stderr
+    folder = tmp_path / "run"
+    for name in (
+        "config.toml",
+        "series.npz",
+        "metrics.json",
+        "error.png",
+        "torque.png",
+        "rho.png",
+        "vdot.png",
+        "phase.png",
+    ):
+        assert (folder / name).is_file(), name
+    metrics = json.loads((folder / "metrics.json").read_text())
+    assert set(METRIC_NAMES) | {"diverged", "rho_final"} <= set(metrics)
+    assert len(metrics["late_rms_error"]) == 2 and metrics["diverged"] is False
+    # The resolved config reproduces the run, overrides included.
+    config = (folder / "config.toml").read_text()
+    assert "t_final = 0.5" in config and "epsilon = 0.07" in config and "m_l1 = 50.0" in config
+    again = robustarm("run", str(folder / "config.toml"), "--out", str(tmp_path / "again"))
+    assert again.returncode == 0, again.stderr
+    assert json.loads((tmp_path / "again" / "metrics.json").read_text()) == metrics
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--set", "simulation.dt_control=-0.001"], ["dt_control", "-0.001", "positive"]),
+        (["--set", "simulation.colour=1"], ["simulation.colour", "unknown key"]),
+        (["--set", "controller.Kp=[49, 0]"], ["Kp", "positive definite"]),
+        (["--set", 'controller.Kd="big"'], ["controller.Kd", "'big'"]),
+    ],
+)
+def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, words) -> None:
+    out = robustarm("run", "seed_ct_uncertain", "--out", str(tmp_path / "run"), *args)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr
+    for word in words:
+        assert word in out.stderr
+    assert not (tmp_path / "run").exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_missing_file_and_unknown_figure(tmp_path) -> None:
+    out = robustarm("run", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "x"))
+    assert out.returncode == 2 and "cannot read" in out.stderr
+    out = robustarm("reproduce", "fig9_9", "--out", str(tmp_path / "x"))
+    assert out.returncode == 2 and "fig9_9" in out.stderr and "--list" in out.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_refuses_to_overwrite_a_foreign_folder(tmp_path) -> None:
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "thesis.tex").write_text("precious")
+    out = robustarm(
+        "run",
+        "seed_ct_uncertain",
+        "--out",
+        str(tmp_path / "mine"),
+        "--set",
+        "simulation.t_final=0.1",
+    )
+    assert out.returncode == 2 and "not written by robustarm" in out.stderr
+    assert (tmp_path / "mine" / "thesis.tex").read_text() == "precious"
+
+
+def test_info_prints_q_and_properties() -> None:
+    out = robustarm("info", "seed_adaptive_k1000")
+    assert out.returncode == 0, out.stderr
+    assert "1.8197" in out.stdout and "conformance: passed" in out.stdout
+    assert "eigenvalues of H̃" in out.stdout
+
+
+def test_reproduce_list_and_one_figure(tmp_path) -> None:
+    listing = robustarm("reproduce", "--list")
+    assert listing.returncode == 0
+    for name in ("fig3_2", "fig3_3", "fig3_5", "fig3_7", *(f"fig3_{k}" for k in range(10, 18))):
+        assert name in listing.stdout
+    out = robustarm("reproduce", "fig3_2", "--out", str(tmp_path / "out"))
+    assert out.returncode == 0, out.stderr
+    folder = tmp_path / "out" / "fig3_2"
+    assert (folder / "fig3_2.png").is_file()
+    assert (folder / "seed_ct_small_gains" / "metrics.json").is_file()
+    assert "late RMS e" in out.stdout and "fig3_2" in out.stdout
