@@ -51,6 +51,13 @@ def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
                 Q=lyapunov_of(experiment),
             )
             fig.savefig(folder / f"{name}.png", dpi=110)
+            (folder / "NOTES.md").write_text(
+                f"# {fig_spec.caption}\n\nMade by `robustarm reproduce {name}` from the bundled "
+                f"experiment `{fig_spec.experiment}` (its resolved file is "
+                f"`{fig_spec.experiment}/config.toml`).\n\n{experiment.config.notes}\n\n"
+                f"Parameters: {describe(experiment)}.\n",
+                encoding="utf-8",
+            )
             run_folder = folder / fig_spec.experiment
             run_folder.mkdir()
             write_run(run_folder, experiment, result, title=fig_spec.caption)
