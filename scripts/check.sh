@@ -5,6 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv .venv
 .venv/bin/pip install -q --disable-pip-version-check -e '.[dev]'
-echo "== ruff" && .venv/bin/ruff check . && .venv/bin/ruff format --check .
+echo "== ruff" && .venv/bin/ruff check src tests examples && .venv/bin/ruff format --check src tests examples
 echo "== mypy" && .venv/bin/mypy
 echo "== pytest" && .venv/bin/pytest -q

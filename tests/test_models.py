@@ -148,3 +148,21 @@ def test_batch_of_arms_equals_single_arms(rng) -> None:
 def test_bad_parameters_are_rejected(bad) -> None:
     with pytest.raises(ValueError, match=next(iter(bad))):
         TwoLinkParams(**bad)
+
+
+def test_tip_payload_is_a_point_mass_on_link_2(rng) -> None:
+    """m_p at distance a2 on link 2 = link 2 with mass, centre of mass and inertia updated by the
+    parallel-axis theorem."""
+    p = TwoLinkParams(a2=0.9, m_p=1.5)
+    m2 = p.m_l2 + p.m_p
+    l2 = (p.m_l2 * p.l2 + p.m_p * p.a2) / m2
+    I2 = p.I_l2 + p.m_l2 * (p.l2 - l2) ** 2 + p.m_p * (p.a2 - l2) ** 2
+    lumped = TwoLinkArm(TwoLinkParams(a2=0.9, m_l2=m2, l2=l2, I_l2=I2))
+    loaded = TwoLinkArm().replace(a2=0.9).with_payload(1.5)
+    q, dq, ddq = _random_state(rng)
+    np.testing.assert_allclose(loaded.mass_matrix(q), lumped.mass_matrix(q), rtol=1e-13)
+    np.testing.assert_allclose(loaded.coriolis(q, dq), lumped.coriolis(q, dq), atol=1e-12)
+    np.testing.assert_allclose(loaded.gravity(q), lumped.gravity(q), rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(loaded.regressor(q, dq, ddq) @ loaded.parameter_vector(),
+                               inverse_dynamics(loaded, q, dq, ddq), rtol=1e-12, atol=1e-9)
+    assert check_model(loaded, rng=rng).failures() == []

@@ -38,6 +38,9 @@ from robustarm.plant import Plant
 from robustarm.simulate import check_options
 from robustarm.trajectories import Hold, Quintic, Sinusoid, Trajectory
 
+# The parameter a family's with_payload() sets; the config says it once, as `payload`.
+PAYLOAD_FIELD = "m_p"
+
 # Each robot family: its parameter dataclass and its model class.
 FAMILIES: dict[str, tuple[type, type]] = {"two_link": (TwoLinkParams, TwoLinkArm)}
 
@@ -63,8 +66,10 @@ def _friction(config: FrictionConfig, path: str) -> Friction:
 
 def _params(family: str, base: Any, changes: dict[str, float], path: str) -> Any:
     params_cls, _ = FAMILIES[family]
-    names = {f.name for f in dataclasses.fields(params_cls)}
+    names = {f.name for f in dataclasses.fields(params_cls)} - {PAYLOAD_FIELD}
     for key in changes:
+        if key == PAYLOAD_FIELD:
+            raise ConfigError(f"{path}.{key}: set the payload with plant.payload / model.payload")
         if key not in names:
             raise ConfigError(
                 f"{path}.{key}: unknown parameter of the {family} family; expected one of "
@@ -92,11 +97,18 @@ def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
             )
         midpoints = {"l" + name[1:]: getattr(wrong_params, name) / 2 for name in lengths}
         wrong_params = dataclasses.replace(wrong_params, **midpoints)
+    plant_payload = config.plant.payload
+    model_payload = plant_payload if config.model.payload is None else config.model.payload
+    for where, mass in (("plant.payload", plant_payload), ("model.payload", model_payload)):
+        if mass < 0:
+            raise ConfigError(f"{where} = {mass!r}: expected a mass >= 0 [kg]")
     try:
         plant_model = model_cls(true_params, _friction(config.plant.friction, "plant.friction"))
         model = model_cls(wrong_params, _friction(config.model.friction, "model.friction"))
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
+    plant_model = plant_model.with_payload(plant_payload)
+    model = model.with_payload(model_payload)
     return plant_model, model
 
 

@@ -45,6 +45,7 @@ class PlantConfig:
     family: Literal["two_link"] = "two_link"
     params: dict[str, float] = field(default_factory=dict)
     friction: FrictionConfig = field(default_factory=FrictionConfig)
+    payload: float = 0.0  # a point mass at the tip of the last link [kg] (§3.3)
 
 
 @dataclass(frozen=True)
@@ -55,11 +56,13 @@ class ModelConfig:
     l_i (the literal reading of the seed's â1 = 0.5, â2 = 0.7; a2 then does not enter
     eq. 2.69); ``"midpoint"`` puts each centre of mass at the middle of its link, l̂_i = â_i / 2.
     friction : the model's friction; by default the model assumes none.
+    payload : the tip payload the model assumes [kg]; by default the plant's (a known payload).
     """
 
     params: dict[str, float] = field(default_factory=dict)
     com: Literal["lengths_only", "midpoint"] = "lengths_only"
     friction: FrictionConfig = field(default_factory=FrictionConfig)
+    payload: float | None = None
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robustarm.build import Experiment, build
+from robustarm.build import PAYLOAD_FIELD, Experiment, build
 from robustarm.config import ConfigError, ExperimentConfig, RobustConfig, dump_experiment, to_table
 from robustarm.control import RobustInverseDynamics
 from robustarm.plots import save_plots
@@ -91,7 +91,11 @@ def resolved_config(experiment: Experiment) -> ExperimentConfig:
     params = getattr(experiment.plant.model, "params", None)
     if params is None:
         return c
-    full = {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}
+    full = {
+        f.name: getattr(params, f.name)
+        for f in dataclasses.fields(params)
+        if f.name != PAYLOAD_FIELD  # written once, as plant.payload
+    }
     return dataclasses.replace(c, plant=dataclasses.replace(c.plant, params=full))
 
 

@@ -107,23 +107,28 @@ def mass_matrix_partials(mass_matrix: Callable[[Array], Array], q: Array) -> Arr
     return np.stack(partials, axis=-3)
 
 
-def christoffel_coriolis(mass_matrix: Callable[[Array], Array], q: Array, dq: Array) -> Array:
-    """C(q, q̇) from B(q) alone, by the Christoffel symbols of eq. 2.50–2.51.
+def christoffel_symbols(mass_matrix: Callable[[Array], Array], q: Array) -> Array:
+    """The Christoffel symbols of the first kind, c_ijk (eq. 2.51) : (..., n, n, n).
 
-    c_ijk = ½ (∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i),  c_ij = Σ_k c_ijk q̇_k.
+    c_ijk = ½ (∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i), from B(q) alone by numerical
+    differentiation (see :func:`mass_matrix_partials`).
 
     (The seed prints the last sign of eq. 2.51 as "+"; the minus is the one that makes
     Ḃ − 2C skew, as eq. 2.54 and the seed's own two-link symbols show.)
-
-    Any model that has an inertia matrix gets a C for which Ḃ − 2C is skew symmetric. The
-    derivatives are numerical (see :func:`mass_matrix_partials`).
     """
     dB = mass_matrix_partials(mass_matrix, q)  # dB[..., k, i, j] = ∂b_ij/∂q_k
     d_ij_k = np.moveaxis(dB, -3, -1)  # [..., i, j, k] = ∂b_ij/∂q_k
     d_ik_j = np.swapaxes(dB, -3, -2)  # [..., i, j, k] = ∂b_ik/∂q_j
     d_jk_i = dB  # [..., i, j, k] = ∂b_jk/∂q_i
-    c_ijk = 0.5 * (d_ij_k + d_ik_j - d_jk_i)
-    return np.einsum("...ijk,...k->...ij", c_ijk, dq)
+    return 0.5 * (d_ij_k + d_ik_j - d_jk_i)
+
+
+def christoffel_coriolis(mass_matrix: Callable[[Array], Array], q: Array, dq: Array) -> Array:
+    """C(q, q̇) from B(q) alone: c_ij = Σ_k c_ijk q̇_k (eq. 2.50) : (..., n, n).
+
+    Any model that has an inertia matrix gets a C for which Ḃ − 2C is skew symmetric.
+    """
+    return np.einsum("...ijk,...k->...ij", christoffel_symbols(mass_matrix, q), dq)
 
 
 def mass_matrix_rate(mass_matrix: Callable[[Array], Array], q: Array, dq: Array) -> Array:

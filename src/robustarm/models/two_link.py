@@ -3,7 +3,7 @@
 Joint angles ϑ1, ϑ2 [rad] in the vertical plane; gravity acts along −y (g_0 = [0, −g, 0]).
 Motors sit on the joint axes: rotor 1 on the base, rotor 2 on link 1 at distance a1 (§2.2).
 
-The arithmetic lives in plain functions of a packed parameter array ``theta : (..., 15)``
+The arithmetic lives in plain functions of a packed parameter array ``theta : (..., 16)``
 (order :data:`PARAMETER_NAMES`) so that a batch of different arms is one array and the same
 kernels can be compiled later; :class:`TwoLinkArm` wraps them.
 """
@@ -21,7 +21,7 @@ from robustarm.models.friction import Friction
 
 PARAMETER_NAMES = (
     "a1", "a2", "l1", "l2", "m_l1", "m_l2", "I_l1", "I_l2",
-    "k_r1", "k_r2", "m_m1", "m_m2", "I_m1", "I_m2", "g",
+    "k_r1", "k_r2", "m_m1", "m_m2", "I_m1", "I_m2", "g", "m_p",
 )  # fmt: skip
 
 
@@ -32,7 +32,8 @@ class TwoLinkParams:
     a1, a2 : link lengths [m]; l1, l2 : distance of each link's centre of mass from its joint
     axis [m]; m_l1, m_l2 : link masses [kg]; I_l1, I_l2 : link inertias about their centres of
     mass [kg·m²]; k_r1, k_r2 : gear ratios [-]; m_m1, m_m2 : rotor masses [kg]; I_m1, I_m2 :
-    rotor inertias about their axes [kg·m²]; g : gravity [m/s²].
+    rotor inertias about their axes [kg·m²]; g : gravity [m/s²]; m_p : payload, a point mass at
+    the tip of link 2 [kg] (§3.3).
     """
 
     a1: float = 1.0
@@ -50,6 +51,7 @@ class TwoLinkParams:
     I_m1: float = 0.0
     I_m2: float = 0.0
     g: float = 9.81
+    m_p: float = 0.0
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -61,7 +63,7 @@ class TwoLinkParams:
             object.__setattr__(self, f.name, value)
 
     def as_array(self) -> Array:
-        """The packed parameter vector theta : (15,) in :data:`PARAMETER_NAMES` order."""
+        """The packed parameter vector theta : (16,) in :data:`PARAMETER_NAMES` order."""
         return np.array([getattr(self, name) for name in PARAMETER_NAMES])
 
 
@@ -89,50 +91,59 @@ def _vector(entries: Sequence[Array | float]) -> Array:
 
 
 def mass_matrix(theta: Array, q: Array) -> Array:
-    """B(q) : (..., 2, 2) of eq. 2.69 (b11, b12 = b21, b22)."""
-    a1, _a2, l1, l2, m1, m2, I1, I2, kr1, kr2, _mm1, mm2, Im1, Im2, _g = _unpack(theta)
+    """B(q) : (..., 2, 2) of eq. 2.69 (b11, b12 = b21, b22), plus the tip payload m_p.
+
+    The payload is a point mass at the end of link 2 (distance a2 from joint 2); it adds
+    m_p J_pᵀ J_p with J_p the tip's position Jacobian.
+    """
+    a1, a2, l1, l2, m1, m2, I1, I2, kr1, kr2, _mm1, mm2, Im1, Im2, _g, mp = _unpack(theta)
     c2 = np.cos(q[..., 1])
     b11 = I1 + m1 * l1**2 + kr1**2 * Im1 + I2 + m2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2)
-    b11 = b11 + Im2 + mm2 * a1**2
-    b12 = I2 + m2 * (l2**2 + a1 * l2 * c2) + kr2 * Im2
-    b22 = I2 + m2 * l2**2 + kr2**2 * Im2
+    b11 = b11 + Im2 + mm2 * a1**2 + mp * (a1**2 + a2**2 + 2 * a1 * a2 * c2)
+    b12 = I2 + m2 * (l2**2 + a1 * l2 * c2) + kr2 * Im2 + mp * (a2**2 + a1 * a2 * c2)
+    b22 = I2 + m2 * l2**2 + kr2**2 * Im2 + mp * a2**2
     return _square([[b11, b12], [b12, b22]])
 
 
 def coriolis(theta: Array, q: Array, dq: Array) -> Array:
-    """C(q, q̇) : (..., 2, 2) from the seed's Christoffel symbols, h = −m_l2 a1 l2 s2."""
-    a1, _a2, _l1, l2, _m1, m2, *_ = _unpack(theta)
-    h = -m2 * a1 * l2 * np.sin(q[..., 1])
+    """C(q, q̇) : (..., 2, 2) from the seed's Christoffel symbols, h = −(m_l2 l2 + m_p a2) a1 s2."""
+    a1, a2, _l1, l2, _m1, m2, *_rest = _unpack(theta)
+    mp = _rest[-1]
+    h = -(m2 * l2 + mp * a2) * a1 * np.sin(q[..., 1])
     dq1, dq2 = dq[..., 0], dq[..., 1]
     return _square([[h * dq2, h * (dq1 + dq2)], [-h * dq1, 0.0]])
 
 
 def gravity(theta: Array, q: Array) -> Array:
-    """g(q) : (..., 2) of §2.2."""
-    a1, _a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g = _unpack(theta)
+    """g(q) : (..., 2) of §2.2, plus the tip payload."""
+    a1, a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g, mp = _unpack(theta)
     c1, c12 = np.cos(q[..., 0]), np.cos(q[..., 0] + q[..., 1])
-    g2 = m2 * l2 * g * c12
-    g1 = (m1 * l1 + mm2 * a1 + m2 * a1) * g * c1 + g2
+    g2 = (m2 * l2 + mp * a2) * g * c12
+    g1 = (m1 * l1 + mm2 * a1 + m2 * a1 + mp * a1) * g * c1 + g2
     return _vector([g1, g2])
 
 
 def potential_energy(theta: Array, q: Array) -> Array:
     """U(q) : (...), heights along +y from the base; g(q) = ∂U/∂q."""
-    a1, _a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g = _unpack(theta)
+    a1, a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g, mp = _unpack(theta)
     s1, s12 = np.sin(q[..., 0]), np.sin(q[..., 0] + q[..., 1])
-    return g * (m1 * l1 * s1 + (mm2 + m2) * a1 * s1 + m2 * l2 * s12)
+    return g * (m1 * l1 * s1 + (mm2 + m2 + mp) * a1 * s1 + (m2 * l2 + mp * a2) * s12)
 
 
 def parameter_vector(theta: Array) -> Array:
-    """π : (..., 8) of eq. 2.70 (first moments and inertias about the DH frames at the tips)."""
-    a1, a2, l1, l2, m1, m2, I1, I2, _kr1, _kr2, _mm1, mm2, Im1, Im2, _g = _unpack(theta)
+    """π : (..., 8) of eq. 2.70 (first moments and inertias about the DH frames at the tips).
+
+    The payload sits at the origin of frame 2, so it adds to π5 (the mass of the augmented
+    link 2) only.
+    """
+    a1, a2, l1, l2, m1, m2, I1, I2, _kr1, _kr2, _mm1, mm2, Im1, Im2, _g, mp = _unpack(theta)
     return _vector(
         [
             m1 + mm2,
             m1 * (l1 - a1),
             I1 + m1 * (l1 - a1) ** 2 + Im2,
             Im1,
-            m2,
+            m2 + mp,
             m2 * (l2 - a2),
             I2 + m2 * (l2 - a2) ** 2,
             Im2,
@@ -146,7 +157,7 @@ def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
     Y depends on the geometry (a1, a2), the gear ratios and g, not on the dynamic parameters.
     """
     a1, a2, *_rest = _unpack(theta)
-    kr1, kr2, g = _rest[6], _rest[7], _rest[12]
+    kr1, kr2, g = _rest[6], _rest[7], _rest[12]  # the rest starts at l1
     c1, c2 = np.cos(q[..., 0]), np.cos(q[..., 1])
     s2, c12 = np.sin(q[..., 1]), np.cos(q[..., 0] + q[..., 1])
     dq1, dq2 = dq[..., 0], dq[..., 1]
@@ -191,7 +202,7 @@ def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
 class TwoLinkArm:
     """The two-link arm as a :class:`~robustarm.models.base.Model`.
 
-    ``theta`` is ``(15,)`` for one arm or ``(B, 15)`` for a batch of arms;
+    ``theta`` is ``(16,)`` for one arm or ``(B, 16)`` for a batch of arms;
     ``q`` then broadcasts against the batch axis.
     """
 
@@ -229,6 +240,10 @@ class TwoLinkArm:
     def parameter_vector(self) -> Array:
         """π : (8,) of eq. 2.70."""
         return parameter_vector(self.theta)
+
+    def with_payload(self, mass: float) -> TwoLinkArm:
+        """The same arm carrying a point mass [kg] at the tip of link 2."""
+        return self.replace(m_p=mass)
 
     def replace(self, **changes: float) -> TwoLinkArm:
         """A copy with some parameters changed, e.g. the controller's wrong model."""
