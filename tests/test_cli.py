@@ -124,3 +124,23 @@ def test_reproduce_list_and_one_figure(tmp_path) -> None:
     assert (folder / "fig3_2.png").is_file()
     assert (folder / "seed_ct_small_gains" / "metrics.json").is_file()
     assert "late RMS e" in out.stdout and "fig3_2" in out.stdout
+
+
+def test_info_prints_the_bounds_and_theorem1_for_pd_plus() -> None:
+    out = robustarm("info", "seed_pdplus_payload")
+    assert out.returncode == 0, out.stderr
+    for words in ("K_C =", "δ_C =", "δ_M =", "Theorem 1", "k_d1 =", "ultimate bound r ="):
+        assert words in out.stdout
+    weak = robustarm("info", "seed_pdplus_payload", "--set", "controller.Kd.h=[0.1, 0.1]")
+    assert weak.returncode == 0
+    assert "condition fails: k_d1" in weak.stdout
+
+
+def test_reproduce_a_comparison_figure(tmp_path) -> None:
+    out = robustarm("reproduce", "fig3_18", "--out", str(tmp_path / "out"))
+    assert out.returncode == 0, out.stderr
+    folder = tmp_path / "out" / "fig3_18"
+    table = (folder / "comparison.md").read_text()
+    assert "| PD+ |" in table and "| robust |" in table and "settling time" in table
+    for run in ("seed_pdplus_payload", "seed_robust_payload"):
+        assert (folder / run / "metrics.json").is_file()

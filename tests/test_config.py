@@ -62,7 +62,7 @@ def test_bundled_experiments_round_trip(name: str, tmp_path) -> None:
 
 
 def test_every_figure_names_a_bundled_experiment() -> None:
-    assert {f.experiment for f in FIGURES.values()} <= set(bundled_experiments())
+    assert {e for f in FIGURES.values() for e in f.experiments} <= set(bundled_experiments())
 
 
 def test_overrides(tmp_path) -> None:
@@ -139,3 +139,25 @@ def test_unreadable_and_invalid_toml(tmp_path) -> None:
         load_experiment(_write(tmp_path, '[controller]\ntype = "computed_torque"\nKp=[1]\nKd=[1]'))
     with pytest.raises(ConfigError, match="KEY=VALUE"):
         load_experiment(_write(tmp_path, GOOD), ("controller.rho.rate",))
+
+
+def test_pd_plus_defaults_are_the_seeds_gains(tmp_path) -> None:
+    text = GOOD.replace(
+        'type = "robust"\nKp = [49, 68]\nKd = [15, 28]\n[controller.rho]\n'
+        'type = "adaptive"\nrate = 1000',
+        'type = "pd_plus"',
+    )
+    experiment = build(
+        load_experiment(_write(tmp_path, text), ("plant.payload=1.0", "model.payload=0.5"))
+    )
+    from robustarm.control import NonlinearDerivativeGain, NonlinearProportionalGain, PDPlus
+
+    assert isinstance(experiment.controller, PDPlus)
+    assert experiment.controller.Kp == NonlinearProportionalGain()
+    assert experiment.controller.Kd == NonlinearDerivativeGain()
+    assert experiment.plant.model.params.m_p == 1.0  # type: ignore[attr-defined]
+    assert experiment.model.params.m_p == 0.5  # type: ignore[attr-defined]
+    with pytest.raises(ConfigError, match=r"model\.payload"):
+        build(load_experiment(_write(tmp_path, text), ("model.payload=-1",)))
+    with pytest.raises(ConfigError, match=r"plant\.payload"):
+        build(load_experiment(_write(tmp_path, text), ("plant.params.m_p=1",)))

@@ -31,3 +31,12 @@ def test_metrics_reduce_over_time_for_batches() -> None:
         single = tracking_metrics(t, e[i], tau[i])
         for key, value in single.items():
             np.testing.assert_allclose(batch[key][i], value)
+
+
+def test_settling_time() -> None:
+    t = np.arange(6) * 1.0
+    e = np.array([[1.0, 0], [0.005, 0], [0.02, 0], [0.0, 0.009], [0.0, 0.0], [0.001, 0.0]])
+    assert tracking_metrics(t, e, np.zeros_like(e))["settling_time"] == 3.0
+    e[-1, 0] = 0.5
+    assert np.isnan(tracking_metrics(t, e, np.zeros_like(e))["settling_time"])
+    assert tracking_metrics(t, np.zeros_like(e), np.zeros_like(e))["settling_time"] == 0.0

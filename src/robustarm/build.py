@@ -13,10 +13,14 @@ from robustarm.config import (
     BoundRhoConfig,
     ComputedTorqueConfig,
     ConfigError,
+    ConstantGainConfig,
     ExperimentConfig,
     FixedRhoConfig,
     FrictionConfig,
     HoldConfig,
+    NonlinearKdConfig,
+    NonlinearKpConfig,
+    PDPlusConfig,
     QuinticConfig,
     RaisedCosineConfig,
     RhoConfig,
@@ -27,8 +31,13 @@ from robustarm.control import (
     AdaptiveRho,
     BoundRho,
     ComputedTorque,
+    ConstantGain,
     Controller,
     FixedRho,
+    Gain,
+    NonlinearDerivativeGain,
+    NonlinearProportionalGain,
+    PDPlus,
     RhoLaw,
     RobustInverseDynamics,
 )
@@ -136,10 +145,23 @@ def build_rho(config: RhoConfig) -> RhoLaw:
     raise AssertionError(config)
 
 
+def build_gain(config: NonlinearKpConfig | NonlinearKdConfig | ConstantGainConfig) -> Gain:
+    match config:
+        case ConstantGainConfig():
+            return ConstantGain(config.matrix)  # type: ignore[arg-type]
+        case NonlinearKpConfig():
+            return NonlinearProportionalGain(config.k, config.c, config.off_diagonal)
+        case NonlinearKdConfig():
+            return NonlinearDerivativeGain(config.h, config.r, config.s)
+    raise AssertionError(config)
+
+
 def build_controller(config: ExperimentConfig, model: Model) -> Controller:
     c = config.controller
     if isinstance(c, ComputedTorqueConfig):
         return ComputedTorque(model, np.asarray(c.Kp), np.asarray(c.Kd))
+    if isinstance(c, PDPlusConfig):
+        return PDPlus(model, build_gain(c.Kp), build_gain(c.Kd))
     P = None if c.P is None else np.asarray(c.P)
     return RobustInverseDynamics(
         model,

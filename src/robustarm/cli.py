@@ -112,7 +112,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
     if args.list:
         for fig in FIGURES.values():
-            print(f"{fig.name:8s} {fig.caption}  [{fig.experiment}, {fig.plot}]")
+            print(f"{fig.name:8s} {fig.caption}  [{', '.join(fig.experiments)}; {fig.plot}]")
         return 0
     unknown = [name for name in args.figures if name not in FIGURES]
     if unknown:

@@ -155,7 +155,48 @@ class RobustConfig:
     vdot_source: Literal["plant_acceleration", "difference"] = "plant_acceleration"
 
 
-ControllerConfig = ComputedTorqueConfig | RobustConfig
+@dataclass(frozen=True)
+class ConstantGainConfig:
+    """A constant gain (linear PD+): a diagonal or a full symmetric matrix."""
+
+    type: Literal["constant"]
+    matrix: tuple[float, ...] | tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
+class NonlinearKpConfig:
+    """K_p,ii = k_i / (c_i + |q̃_i|) (eq. 3.98), plus constant off-diagonal terms (eq. 3.54)."""
+
+    type: Literal["nonlinear"]
+    k: tuple[float, ...] = (194.2, 74.3)
+    c: tuple[float, ...] = (0.2, 0.2)
+    off_diagonal: tuple[tuple[float, ...], ...] | None = None
+
+
+@dataclass(frozen=True)
+class NonlinearKdConfig:
+    """K_d,ii = h_i / ((r_i + |q̃_i|)(1 + s_i |q̃̇_i|)) (eq. 3.99)."""
+
+    type: Literal["nonlinear"]
+    h: tuple[float, ...] = (74.4, 7.6)
+    r: tuple[float, ...] = (0.5, 0.1)
+    s: tuple[float, ...] = (0.07, 0.07)
+
+
+@dataclass(frozen=True)
+class PDPlusConfig:
+    """The PD+ law of §3.3; the seed's nonlinear gains (eq. 3.98–3.99) by default."""
+
+    type: Literal["pd_plus"]
+    Kp: NonlinearKpConfig | ConstantGainConfig = field(
+        default_factory=lambda: NonlinearKpConfig(type="nonlinear")
+    )
+    Kd: NonlinearKdConfig | ConstantGainConfig = field(
+        default_factory=lambda: NonlinearKdConfig(type="nonlinear")
+    )
+
+
+ControllerConfig = ComputedTorqueConfig | RobustConfig | PDPlusConfig
 
 
 @dataclass(frozen=True)
@@ -171,6 +212,22 @@ class SimulationConfig:
 
 
 @dataclass(frozen=True)
+class AnalysisConfig:
+    """Ranges over which ``robustarm info`` evaluates the bounds of §3.2–3.3.
+
+    Revolute joints span the whole torus on a grid of ``grid_points`` per joint. error_range,
+    error_rate_range : |q̃_i| [rad] and |q̃̇_i| [rad/s] over which the PD+ gains' extreme values
+    are taken (the seed's gains have no positive lower bound over all errors);
+    velocity_range : |q̇_i| [rad/s] over which Φ = sup ‖ñ‖ is taken (eq. 3.31).
+    """
+
+    grid_points: int = 73
+    error_range: float = 0.5
+    error_rate_range: float = 5.0
+    velocity_range: float = 5.0
+
+
+@dataclass(frozen=True)
 class ExperimentConfig:
     """One closed-loop experiment: plant, controller's model, trajectory, controller, loop."""
 
@@ -181,6 +238,7 @@ class ExperimentConfig:
     plant: PlantConfig = field(default_factory=PlantConfig)
     model: ModelConfig = field(default_factory=ModelConfig)
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
+    analysis: AnalysisConfig = field(default_factory=AnalysisConfig)
 
 
 # --- reading tables into the schema ------------------------------------------------------------

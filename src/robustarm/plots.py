@@ -1,12 +1,14 @@
-"""Plots of a run, in one style: SI units on every axis, joint names in legends, colour-blind-safe
-colours (Okabe–Ito), readable at 100 % on a laptop screen.
+"""Plots of runs, in one style: SI units on every axis, joint names in legends, colour-blind-safe
+colours (Okabe–Ito; colour = joint, line style = run), readable at 100 % on a laptop screen.
 
 Figures are built with matplotlib's object API (no pyplot), so no display or backend choice is
-needed and the user's pyplot state is never touched."""
+needed and the user's pyplot state is never touched. Every plot takes a list of labelled runs,
+so one function draws a single run and a comparison.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -20,57 +22,114 @@ from robustarm.models.base import Array
 from robustarm.result import Result
 
 OKABE_ITO = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
-# Applied per figure (plt.rc_context), never to the user's global matplotlib settings.
+LINE_STYLES = ("-", "--", ":", "-.")
+# Applied per figure (matplotlib.rc_context), never to the user's global matplotlib settings.
 STYLE: dict[str, Any] = {"axes.prop_cycle": cycler(color=OKABE_ITO), "font.size": 10}
 
-
-def _joint_names(result: Result) -> list[str]:
-    return [f"joint {i + 1}" for i in range(result.q.shape[1])]
+Run = tuple[str, Result]  # (label, result); the label is "" for a lone run
 
 
-def plot_error(result: Result, ax: Axes) -> None:
+def _series_label(label: str, what: str) -> str:
+    return f"{label}: {what}" if label else what
+
+
+def _per_joint(
+    ax: Axes, runs: Sequence[Run], values: Callable[[Result], Array], symbol: str, lw: float = 1.2
+) -> None:
+    for r, (label, result) in enumerate(runs):
+        data = values(result)
+        for i in range(data.shape[1]):
+            ax.plot(
+                result.t,
+                data[:, i],
+                lw=lw,
+                color=OKABE_ITO[i % len(OKABE_ITO)],
+                ls=LINE_STYLES[r % len(LINE_STYLES)],
+                label=_series_label(label, f"${symbol}_{i + 1}$ (joint {i + 1})"),
+            )
+
+
+def plot_error(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """Position error q̃ = q_d − q per joint [rad]."""
-    for i, name in enumerate(_joint_names(result)):
-        ax.plot(result.t, result.e[:, i], label=f"$\\tilde q_{i + 1}$ ({name})")
+    _per_joint(ax, runs, lambda r: r.e, "\\tilde q")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set(xlabel="time t [s]", ylabel="position error $q_d - q$ [rad]")
-    ax.legend()
 
 
-def plot_torque(result: Result, ax: Axes) -> None:
+def plot_torque(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """Control torque u per joint [N·m]."""
-    for i, name in enumerate(_joint_names(result)):
-        ax.plot(result.t, result.tau[:, i], lw=0.8, label=f"$u_{i + 1}$ ({name})")
+    _per_joint(ax, runs, lambda r: r.tau, "u", lw=0.8)
     ax.set(xlabel="time t [s]", ylabel="control torque u [N·m]")
-    ax.legend()
 
 
-def plot_rho(result: Result, ax: Axes) -> None:
+def plot_rho(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """ρ(t) of the robust term [rad/s²]."""
-    ax.plot(result.t, result.signals["rho"], color=OKABE_ITO[2], label="ρ")
+    for r, (label, result) in enumerate(runs):
+        if "rho" in result.signals:
+            ax.plot(
+                result.t,
+                result.signals["rho"],
+                color=OKABE_ITO[2],
+                ls=LINE_STYLES[r % len(LINE_STYLES)],
+                label=_series_label(label, "ρ"),
+            )
     ax.set(xlabel="time t [s]", ylabel="ρ [rad/s²]")
-    ax.legend()
 
 
-def plot_vdot(result: Result, ax: Axes) -> None:
-    """V̇(t) of the Lyapunov function V = ξᵀQξ [rad²/s³ in the units of ξᵀQξ per second]."""
-    ax.plot(result.t, result.signals["Vdot"], lw=0.8, color=OKABE_ITO[3], label="$\\dot V$")
+def plot_vdot(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
+    """V̇(t) of the Lyapunov function V = ξᵀQξ [1/s in the units of V]."""
+    for r, (label, result) in enumerate(runs):
+        if "Vdot" in result.signals:
+            ax.plot(
+                result.t,
+                result.signals["Vdot"],
+                lw=0.8,
+                color=OKABE_ITO[3],
+                ls=LINE_STYLES[r % len(LINE_STYLES)],
+                label=_series_label(label, "$\\dot V$"),
+            )
     ax.axhline(0.0, color="0.4", lw=0.8)
     ax.set(xlabel="time t [s]", ylabel="$\\dot V$ [1/s]")
-    ax.legend()
 
 
-def plot_phase(result: Result, ax: Axes, Q: Array | None = None) -> None:
+def plot_gains(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
+    """The diagonal PD+ gains K_p,ii [N·m/rad] (solid) and K_d,ii [N·m·s/rad] (dashed)."""
+    for label, result in runs:
+        if "Kp" not in result.signals:
+            continue
+        for key, ls in (("Kp", "-"), ("Kd", "--")):
+            diag = np.diagonal(result.signals[key], axis1=-2, axis2=-1)
+            for i in range(diag.shape[1]):
+                sub = "p" if key == "Kp" else "d"
+                ax.plot(
+                    result.t,
+                    diag[:, i],
+                    ls=ls,
+                    color=OKABE_ITO[i % len(OKABE_ITO)],
+                    label=_series_label(label, f"$K_{{{sub},{i + 1}{i + 1}}}$ (joint {i + 1})"),
+                )
+    ax.set(xlabel="time t [s]", ylabel="gain [N·m/rad], [N·m·s/rad]", yscale="log")
+
+
+def plot_phase(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """Phase portrait q̃–q̃̇ per joint with the sliding line z_i = 0 where Q decouples the joints
     (diagonal gains; the analogue of the seed's Figs 3.8–3.9)."""
-    n = result.q.shape[1]
-    for i, name in enumerate(_joint_names(result)):
-        color = OKABE_ITO[i % len(OKABE_ITO)]
-        ax.plot(result.e[:, i], result.de[:, i], lw=0.8, color=color, label=name)
-        if Q is not None:
+    for r, (label, result) in enumerate(runs):
+        n = result.q.shape[1]
+        for i in range(n):
+            color = OKABE_ITO[i % len(OKABE_ITO)]
+            ax.plot(
+                result.e[:, i],
+                result.de[:, i],
+                lw=0.8,
+                color=color,
+                ls=LINE_STYLES[r % len(LINE_STYLES)],
+                label=_series_label(label, f"joint {i + 1}"),
+            )
+            if Q is None:
+                continue
             row = Q[n + i]
-            others = np.delete(row, [i, n + i])
-            if np.allclose(others, 0.0) and row[n + i] != 0:
+            if np.allclose(np.delete(row, [i, n + i]), 0.0) and row[n + i] != 0:
                 span = np.linspace(result.e[:, i].min(), result.e[:, i].max(), 2)
                 ax.plot(
                     span,
@@ -83,14 +142,14 @@ def plot_phase(result: Result, ax: Axes, Q: Array | None = None) -> None:
         xlabel="position error $\\tilde q$ [rad]",
         ylabel="velocity error $\\dot{\\tilde q}$ [rad/s]",
     )
-    ax.legend()
 
 
-PLOTS: dict[str, Callable[..., None]] = {
+PLOTS: dict[str, Callable[[Axes, Sequence[Run], Array | None], None]] = {
     "error": plot_error,
     "torque": plot_torque,
     "rho": plot_rho,
     "vdot": plot_vdot,
+    "gains": plot_gains,
     "phase": plot_phase,
 }
 
@@ -98,50 +157,64 @@ PLOTS: dict[str, Callable[..., None]] = {
 def available_plots(result: Result) -> list[str]:
     """The plot kinds this run has data for."""
     kinds = ["error", "torque", "phase"]
-    kinds += [k for k, s in (("rho", "rho"), ("vdot", "Vdot")) if s in result.signals]
-    return kinds
+    needs = (("rho", "rho"), ("vdot", "Vdot"), ("gains", "Kp"))
+    return kinds + [kind for kind, signal in needs if signal in result.signals]
 
 
 def figure(
-    kind: str, result: Result, *, title: str = "", notes: str = "", Q: Array | None = None
+    kind: str, runs: Sequence[Run], *, title: str = "", notes: str = "", Q: Array | None = None
 ) -> Figure:
-    """One plot of a run as a figure with a title (e.g. the seed's caption) and a footnote.
+    """One plot of one or more runs, with a title (e.g. the seed's caption) and a footnote.
 
     kind : one of :data:`PLOTS`; Q : the robust law's Lyapunov matrix, for the sliding lines
     of the phase portrait.
     """
+    if kind not in PLOTS:
+        raise ValueError(f"plot {kind!r}: expected one of {', '.join(PLOTS)}")
     with matplotlib.rc_context(STYLE):  # type: ignore[arg-type]
-        return _draw(kind, result, title, notes, Q)
+        return _draw(kind, runs, title, notes, Q)
 
 
-def _draw(kind: str, result: Result, title: str, notes: str, Q: Array | None) -> Figure:
+def _draw(kind: str, runs: Sequence[Run], title: str, notes: str, Q: Array | None) -> Figure:
     if kind == "torque":
         # The first samples after a large initial error dwarf the chattering: a second panel
         # zooms on the last half second, where the switching (or its absence) is visible.
         fig = Figure(figsize=(8, 6.4), layout="constrained")
         ax, zoom = fig.subplots(2, 1)
-        plot_torque(result, ax)
-        late = result.t >= result.t[-1] - 0.5
-        for i in range(result.tau.shape[1]):
-            zoom.plot(result.t[late], result.tau[late, i], lw=0.8)
-        zoom.set(xlabel="time t [s]", ylabel="u [N·m]", title="zoom: the last 0.5 s")
+        plot_torque(ax, runs)
+        late = [(label, _tail(result, 0.5)) for label, result in runs]
+        plot_torque(zoom, late)
+        zoom.set(title="zoom: the last 0.5 s")
         zoom.grid(True, alpha=0.3)
     else:
         fig = Figure(figsize=(8, 4.8), layout="constrained")
         ax = fig.subplots()
-        if kind == "phase":
-            plot_phase(result, ax, Q)
-        else:
-            PLOTS[kind](result, ax)
+        PLOTS[kind](ax, runs, Q)
+    ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     if title:
         ax.set_title(title, fontsize=11)
-    if result.diverged:
-        ax.text(0.5, 0.5, result.message, transform=ax.transAxes, ha="center", color="red")
+    diverged = [f"{label or 'run'}: {r.message}" for label, r in runs if r.diverged]
+    if diverged:
+        ax.text(0.5, 0.5, "\n".join(diverged), transform=ax.transAxes, ha="center", color="red")
     if notes:
         fig.text(0.01, 0.005, notes, fontsize=7, va="bottom", ha="left", wrap=True, color="0.25")
         fig.get_layout_engine().set(rect=(0, 0.09, 1, 0.91))  # type: ignore[call-arg, union-attr]
     return fig
+
+
+def _tail(result: Result, seconds: float) -> Result:
+    """The run restricted to its last ``seconds`` (for zoomed panels)."""
+    keep = result.t >= result.t[-1] - seconds
+    return Result(
+        t=result.t[keep],
+        q=result.q[keep],
+        dq=result.dq[keep],
+        q_ref=result.q_ref[keep],
+        dq_ref=result.dq_ref[keep],
+        ddq_ref=result.ddq_ref[keep],
+        tau=result.tau[keep],
+    )
 
 
 def save_plots(
@@ -150,8 +223,7 @@ def save_plots(
     """Write every available plot of a run as ``<kind>.png`` into ``folder``."""
     paths = []
     for kind in available_plots(result):
-        fig = figure(kind, result, title=title, notes=notes, Q=Q)
         path = folder / f"{kind}.png"
-        fig.savefig(path, dpi=110)
+        figure(kind, [("", result)], title=title, notes=notes, Q=Q).savefig(path, dpi=110)
         paths.append(path)
     return paths

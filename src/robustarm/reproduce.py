@@ -13,6 +13,7 @@ from tqdm import tqdm
 from robustarm.build import Experiment
 from robustarm.config import load_experiment
 from robustarm.experiments import FIGURES, bundled_experiments
+from robustarm.metrics import SETTLING_TOLERANCE
 from robustarm.plots import figure
 from robustarm.result import Result
 from robustarm.runs import atomic_folder, describe, lyapunov_of, run_experiment, write_run
@@ -30,39 +31,82 @@ def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
         yield update
 
 
+def _simulate_once(
+    name: str, runs: dict[str, tuple[Experiment, Result]]
+) -> tuple[Experiment, Result]:
+    if name not in runs:
+        config = load_experiment(bundled_experiments()[name])
+        with progress_bar(name) as progress:
+            runs[name] = run_experiment(config, progress=progress)
+    return runs[name]
+
+
 def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
     """Make the named figures under ``out``; each experiment is simulated once and shared."""
     runs: dict[str, tuple[Experiment, Result]] = {}
     rows = []
     for name in tqdm(names, desc="figures", unit="figure", disable=None):
-        fig_spec = FIGURES[name]
-        if fig_spec.experiment not in runs:
-            config = load_experiment(bundled_experiments()[fig_spec.experiment])
-            with progress_bar(fig_spec.experiment) as progress:
-                runs[fig_spec.experiment] = run_experiment(config, progress=progress)
-        experiment, result = runs[fig_spec.experiment]
+        spec = FIGURES[name]
+        made = [(label, *_simulate_once(experiment, runs)) for label, experiment in spec.runs]
         with atomic_folder(out / name) as folder:
-            notes = describe(experiment) + ". " + experiment.config.notes
+            notes = " | ".join(
+                (f"{label}: " if label else "") + describe(experiment)
+                for label, experiment, _ in made
+            )
+            Q = next((lyapunov_of(e) for _, e, _ in made if lyapunov_of(e) is not None), None)
             fig = figure(
-                fig_spec.plot,
-                result,
-                title=fig_spec.caption,
+                spec.plot,
+                [(label, result) for label, _, result in made],
+                title=spec.caption,
                 notes=notes,
-                Q=lyapunov_of(experiment),
+                Q=Q,
             )
             fig.savefig(folder / f"{name}.png", dpi=110)
-            (folder / "NOTES.md").write_text(
-                f"# {fig_spec.caption}\n\nMade by `robustarm reproduce {name}` from the bundled "
-                f"experiment `{fig_spec.experiment}` (its resolved file is "
-                f"`{fig_spec.experiment}/config.toml`).\n\n{experiment.config.notes}\n\n"
-                f"Parameters: {describe(experiment)}.\n",
-                encoding="utf-8",
-            )
-            run_folder = folder / fig_spec.experiment
-            run_folder.mkdir()
-            write_run(run_folder, experiment, result, title=fig_spec.caption)
-        rows.append({"figure": name, "experiment": fig_spec.experiment, **result.metrics()})
+            lines = [f"# {spec.caption}", "", f"Made by `robustarm reproduce {name}`."]
+            for label, experiment, result in made:
+                run_folder = folder / experiment.config.name
+                run_folder.mkdir()
+                write_run(run_folder, experiment, result, title=spec.caption)
+                lines += [
+                    "",
+                    f"## {label or experiment.config.name}",
+                    "",
+                    f"Bundled experiment `{experiment.config.name}` (resolved file: "
+                    f"`{experiment.config.name}/config.toml`). {experiment.config.notes}",
+                    "",
+                    f"Parameters: {describe(experiment)}.",
+                ]
+                rows.append(
+                    {"figure": name, "experiment": experiment.config.name, **result.metrics()}
+                )
+            if len(made) > 1:
+                table = comparison_table([(label, result) for label, _, result in made])
+                (folder / "comparison.md").write_text(table + "\n", encoding="utf-8")
+                lines += ["", "## Comparison", "", table]
+            (folder / "NOTES.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     return rows
+
+
+def comparison_table(runs: Sequence[tuple[str, Result]]) -> str:
+    """A Markdown table comparing runs: settling time, late errors, peak torque, chattering."""
+
+    def per_joint(values: Any, fmt: str) -> str:
+        return ", ".join(format(v, fmt) for v in np.atleast_1d(values))
+
+    header = (
+        f"| run | settling time into ±{SETTLING_TOLERANCE:g} rad [s] | late RMS e [rad] | "
+        "late max \\|e\\| [rad] | max \\|u\\| [N·m] | TV(u) [N·m] |"
+    )
+    lines = [header, "|---|---|---|---|---|---|"]
+    for label, result in runs:
+        m = result.metrics()
+        settle = "never" if np.isnan(m["settling_time"]) else f"{m['settling_time']:.3f}"
+        lines.append(
+            f"| {label} | {settle} | {per_joint(m['late_rms_error'], '.2e')} | "
+            f"{per_joint(m['late_max_error'], '.2e')} | {per_joint(m['max_torque'], '.1f')} | "
+            f"{per_joint(m['torque_total_variation'], '.3g')} |"
+        )
+    return "\n".join(lines)
 
 
 def metrics_table(rows: list[dict[str, Any]]) -> str:

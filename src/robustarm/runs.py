@@ -12,11 +12,19 @@ import shutil
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from robustarm.build import PAYLOAD_FIELD, Experiment, build
-from robustarm.config import ConfigError, ExperimentConfig, RobustConfig, dump_experiment, to_table
+from robustarm.config import (
+    ComputedTorqueConfig,
+    ConfigError,
+    ExperimentConfig,
+    RobustConfig,
+    dump_experiment,
+    to_table,
+)
 from robustarm.control import RobustInverseDynamics
 from robustarm.plots import save_plots
 from robustarm.result import Result
@@ -59,24 +67,34 @@ def atomic_folder(target: Path) -> Iterator[Path]:
     tmp.rename(target)
 
 
+def _fields(table: Any) -> str:
+    """``k=v`` pairs of a config table, numbers in short form."""
+    return ", ".join(
+        f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in to_table(table).items()
+    )
+
+
 def describe(experiment: Experiment) -> str:
     """One line of the parameters a reader needs beside a plot."""
     c = experiment.config
     ctrl = c.controller
     parts = [f"plant {c.plant.family} {dict(c.plant.params) or 'seed defaults'}"]
-    parts.append(f"controller's model: {dict(c.model.params) or 'exact'} ({c.model.com})")
-    gains = f"Kp={list(ctrl.Kp)} Kd={list(ctrl.Kd)}"
+    if c.plant.payload:
+        parts[-1] += f" + payload {c.plant.payload:g} kg"
+    model = f"controller's model: {dict(c.model.params) or 'same parameters'} ({c.model.com})"
+    if c.model.payload is not None:
+        model += f", payload {c.model.payload:g} kg"
+    parts.append(model)
     if isinstance(ctrl, RobustConfig):
-        rho = ", ".join(
-            f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-            for k, v in to_table(ctrl.rho).items()
-        )
         parts.append(
-            f"robust {gains} P={'I' if ctrl.P is None else 'given'}, ρ: {rho}, "
+            f"robust Kp={list(ctrl.Kp)} Kd={list(ctrl.Kd)} "
+            f"P={'I' if ctrl.P is None else 'given'}, ρ: {_fields(ctrl.rho)}, "
             f"ε={ctrl.epsilon:g}, V̇ from {ctrl.vdot_source}"
         )
+    elif isinstance(ctrl, ComputedTorqueConfig):
+        parts.append(f"computed torque Kp={list(ctrl.Kp)} Kd={list(ctrl.Kd)}")
     else:
-        parts.append(f"computed torque {gains}")
+        parts.append(f"PD+ Kp: {_fields(ctrl.Kp)}; Kd: {_fields(ctrl.Kd)}")
     sim = c.simulation
     parts.append(
         f"Ts={sim.dt_control * 1e3:g} ms, RK4×{sim.substeps}, {sim.t_final:g} s, "

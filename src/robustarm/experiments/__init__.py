@@ -10,73 +10,101 @@ FOLDER = Path(__file__).parent
 
 @dataclass(frozen=True)
 class SeedFigure:
-    """One figure of the seed: which bundled experiment makes it and which plot shows it."""
+    """One figure of the seed: the bundled experiments behind it and which plot shows them.
+
+    runs : (label, experiment) pairs; a lone run has the label "".
+    """
 
     name: str
     caption: str
-    experiment: str
+    runs: tuple[tuple[str, str], ...]
     plot: str
+
+    @property
+    def experiments(self) -> tuple[str, ...]:
+        return tuple(experiment for _, experiment in self.runs)
+
+
+def _one(name: str, caption: str, experiment: str, plot: str) -> SeedFigure:
+    return SeedFigure(name, caption, (("", experiment),), plot)
+
+
+_PD_VS_ROBUST = (("PD+", "seed_pdplus_payload"), ("robust", "seed_robust_payload"))
 
 
 FIGURES = {
     f.name: f
     for f in (
-        SeedFigure(
+        _one(
             "fig3_2",
             "Fig. 3.2: Error convergence with small gains kp1 = 4, kp2 = 9, kd1 = 4, kd2 = 9",
             "seed_ct_small_gains",
             "error",
         ),
-        SeedFigure(
+        _one(
             "fig3_3",
             "Fig. 3.3: Error convergence with big gains kp1 = 49, kp2 = 64, kd1 = 28, kd2 = 48",
             "seed_ct_big_gains",
             "error",
         ),
-        SeedFigure(
+        _one(
             "fig3_5",
             "Fig. 3.5: Error behavior with the presence of uncertainties",
             "seed_ct_uncertain",
             "error",
         ),
-        SeedFigure("fig3_7", "Fig. 3.7: Error convergence, ρ = 16", "seed_fixed_rho16", "error"),
-        SeedFigure(
+        _one("fig3_7", "Fig. 3.7: Error convergence, ρ = 16", "seed_fixed_rho16", "error"),
+        _one(
             "fig3_8",
             "Analogue of Fig. 3.8: Error trajectory with robust control (phase portrait, K = 1000)",
             "seed_adaptive_k1000",
             "phase",
         ),
-        SeedFigure(
+        _one(
             "fig3_9",
             "Analogue of Fig. 3.9: Error trajectory with robust control and "
             "chattering elimination (ε = 0.07)",
             "seed_adaptive_k1000_eps007",
             "phase",
         ),
-        SeedFigure(
-            "fig3_10", "Fig. 3.10: Error convergence, K = 1000", "seed_adaptive_k1000", "error"
-        ),
-        SeedFigure("fig3_11", "Fig. 3.11: ρ evolution with K = 1000", "seed_adaptive_k1000", "rho"),
-        SeedFigure("fig3_12", "Fig. 3.12: Error convergence, K = 15", "seed_adaptive_k15", "error"),
-        SeedFigure("fig3_13", "Fig. 3.13: ρ evolution with K = 15", "seed_adaptive_k15", "rho"),
-        SeedFigure(
+        _one("fig3_10", "Fig. 3.10: Error convergence, K = 1000", "seed_adaptive_k1000", "error"),
+        _one("fig3_11", "Fig. 3.11: ρ evolution with K = 1000", "seed_adaptive_k1000", "rho"),
+        _one("fig3_12", "Fig. 3.12: Error convergence, K = 15", "seed_adaptive_k15", "error"),
+        _one("fig3_13", "Fig. 3.13: ρ evolution with K = 15", "seed_adaptive_k15", "rho"),
+        _one(
             "fig3_14",
             "Fig. 3.14: The derivative of the Lyapunov function when K = 15",
             "seed_adaptive_k15",
             "vdot",
         ),
-        SeedFigure("fig3_15", "Fig. 3.15: u1, u2 with chattering", "seed_adaptive_k1000", "torque"),
-        SeedFigure(
+        _one("fig3_15", "Fig. 3.15: u1, u2 with chattering", "seed_adaptive_k1000", "torque"),
+        _one(
             "fig3_16",
             "Fig. 3.16: u1, u2 without chattering",
             "seed_adaptive_k1000_eps007",
             "torque",
         ),
-        SeedFigure(
+        _one(
             "fig3_17",
             "Fig. 3.17: Error convergence, K = 1000, ε = 0.07",
             "seed_adaptive_k1000_eps007",
             "error",
+        ),
+        SeedFigure(
+            "fig3_18",
+            "Fig. 3.18: Error convergence (PD+ and robust, payload 1 kg, nominal 0.5 kg)",
+            _PD_VS_ROBUST,
+            "error",
+        ),
+        _one(
+            "fig3_19", "Fig. 3.19: K_p, K_d of the PD+ controller", "seed_pdplus_payload", "gains"
+        ),
+        SeedFigure("fig3_20", "Fig. 3.20: Controllers outputs", _PD_VS_ROBUST, "torque"),
+        _one(
+            "fig3_21",
+            "Fig. 3.21: ρ of the robust controller (K = 1000, ε = 0.001)",
+            "seed_robust_payload",
+            "rho",
         ),
     )
 }
