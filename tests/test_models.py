@@ -163,6 +163,17 @@ def test_tip_payload_is_a_point_mass_on_link_2(rng) -> None:
     np.testing.assert_allclose(loaded.mass_matrix(q), lumped.mass_matrix(q), rtol=1e-13)
     np.testing.assert_allclose(loaded.coriolis(q, dq), lumped.coriolis(q, dq), atol=1e-12)
     np.testing.assert_allclose(loaded.gravity(q), lumped.gravity(q), rtol=1e-13, atol=1e-12)
-    np.testing.assert_allclose(loaded.regressor(q, dq, ddq) @ loaded.parameter_vector(),
-                               inverse_dynamics(loaded, q, dq, ddq), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(
+        loaded.regressor(q, dq, ddq) @ loaded.parameter_vector(),
+        inverse_dynamics(loaded, q, dq, ddq),
+        rtol=1e-12,
+        atol=1e-9,
+    )
     assert check_model(loaded, rng=rng).failures() == []
+
+
+def test_forward_kinematics_of_the_two_link() -> None:
+    arm = TwoLinkArm().replace(a1=1.0, a2=0.5)
+    P = arm.joint_positions(np.array([np.pi / 2, -np.pi / 2]))
+    np.testing.assert_allclose(P, [[0, 0, 0], [0, 1, 0], [0.5, 1, 0]], atol=1e-12)
+    assert arm.joint_positions(np.zeros((7, 2))).shape == (7, 3, 3)

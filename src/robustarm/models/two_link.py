@@ -151,6 +151,18 @@ def parameter_vector(theta: Array) -> Array:
     )
 
 
+def joint_positions(theta: Array, q: Array) -> Array:
+    """Forward kinematics: base, elbow and tip positions in the arm's plane : (..., 3, 3) [m].
+
+    Rows are points (joint 1 at the origin, joint 2, the tip), columns x, y, z (z = 0).
+    """
+    a1, a2 = _unpack(theta)[:2]
+    q1, q12 = q[..., 0], q[..., 0] + q[..., 1]
+    elbow = [a1 * np.cos(q1), a1 * np.sin(q1)]
+    tip = [elbow[0] + a2 * np.cos(q12), elbow[1] + a2 * np.sin(q12)]
+    return _square([[0.0, 0.0, 0.0], [elbow[0], elbow[1], 0.0], [tip[0], tip[1], 0.0]])
+
+
 def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
     """Y(q, q̇, q̈) : (..., 2, 8) of eq. 2.71, so that τ = Y π (eq. 2.68).
 
@@ -232,6 +244,10 @@ class TwoLinkArm:
 
     def potential_energy(self, q: Array) -> Array:
         return potential_energy(self.theta, np.asarray(q, dtype=float))
+
+    def joint_positions(self, q: Array) -> Array:
+        """Base, elbow and tip positions (..., 3, 3) [m] (rows: points; columns: x, y, z)."""
+        return joint_positions(self.theta, np.asarray(q, dtype=float))
 
     def regressor(self, q: Array, dq: Array, ddq: Array) -> Array:
         """Y : (..., 2, 8) of eq. 2.71."""
