@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from robustarm.build_robot import build_models
 from robustarm.config import (
     AdaptiveRhoConfig,
     BoundRhoConfig,
@@ -16,7 +16,6 @@ from robustarm.config import (
     ConstantGainConfig,
     ExperimentConfig,
     FixedRhoConfig,
-    FrictionConfig,
     HoldConfig,
     NonlinearKdConfig,
     NonlinearKpConfig,
@@ -41,17 +40,10 @@ from robustarm.control import (
     RhoLaw,
     RobustInverseDynamics,
 )
-from robustarm.models import Friction, TwoLinkArm, TwoLinkParams
 from robustarm.models.base import Model
 from robustarm.plant import Plant
 from robustarm.simulate import check_options
 from robustarm.trajectories import Hold, Quintic, Sinusoid, Trajectory
-
-# The parameter a family's with_payload() sets; the config says it once, as `payload`.
-PAYLOAD_FIELD = "m_p"
-
-# Each robot family: its parameter dataclass and its model class.
-FAMILIES: dict[str, tuple[type, type]] = {"two_link": (TwoLinkParams, TwoLinkArm)}
 
 
 @dataclass(frozen=True)
@@ -64,61 +56,6 @@ class Experiment:
     controller: Controller
     trajectory: Trajectory
     options: dict[str, Any]
-
-
-def _friction(config: FrictionConfig, path: str) -> Friction:
-    try:
-        return Friction(viscous=config.viscous, coulomb=config.coulomb)
-    except ValueError as exc:
-        raise ConfigError(f"{path}: {exc}") from None
-
-
-def _params(family: str, base: Any, changes: dict[str, float], path: str) -> Any:
-    params_cls, _ = FAMILIES[family]
-    names = {f.name for f in dataclasses.fields(params_cls)} - {PAYLOAD_FIELD}
-    for key in changes:
-        if key == PAYLOAD_FIELD:
-            raise ConfigError(f"{path}.{key}: set the payload with plant.payload / model.payload")
-        if key not in names:
-            raise ConfigError(
-                f"{path}.{key}: unknown parameter of the {family} family; expected one of "
-                + ", ".join(sorted(names))
-            )
-    try:
-        return dataclasses.replace(base, **changes) if base is not None else params_cls(**changes)
-    except ValueError as exc:
-        raise ConfigError(f"{path}: {exc}") from None
-
-
-def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
-    """The plant's true model and the controller's (possibly wrong) model."""
-    family = config.plant.family
-    _, model_cls = FAMILIES[family]
-    true_params = _params(family, None, config.plant.params, "plant.params")
-    wrong_params = _params(family, true_params, config.model.params, "model.params")
-    if config.model.com == "midpoint":
-        lengths = {f.name for f in dataclasses.fields(wrong_params) if f.name.startswith("a")}
-        explicit = {k for k in config.model.params if k.startswith("l")}
-        if explicit:
-            raise ConfigError(
-                f"model.params.{sorted(explicit)[0]}: cannot be set together with "
-                "model.com = 'midpoint' (which sets every l_i = a_i / 2)"
-            )
-        midpoints = {"l" + name[1:]: getattr(wrong_params, name) / 2 for name in lengths}
-        wrong_params = dataclasses.replace(wrong_params, **midpoints)
-    plant_payload = config.plant.payload
-    model_payload = plant_payload if config.model.payload is None else config.model.payload
-    for where, mass in (("plant.payload", plant_payload), ("model.payload", model_payload)):
-        if mass < 0:
-            raise ConfigError(f"{where} = {mass!r}: expected a mass >= 0 [kg]")
-    try:
-        plant_model = model_cls(true_params, _friction(config.plant.friction, "plant.friction"))
-        model = model_cls(wrong_params, _friction(config.model.friction, "model.friction"))
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
-    plant_model = plant_model.with_payload(plant_payload)
-    model = model.with_payload(model_payload)
-    return plant_model, model
 
 
 def build_trajectory(config: TrajectoryConfig) -> Trajectory:

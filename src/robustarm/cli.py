@@ -80,6 +80,13 @@ def _parser() -> argparse.ArgumentParser:
         "B(q)'s eigenvalues and the conformance checks for the plant and the controller's model.",
     )
     _add_experiment_arguments(info)
+
+    sub.add_parser(
+        "robots",
+        help="list the built-in robots",
+        description="List the built-in robots an experiment's [plant] robot = ... can name, with "
+        "their joint count and the source of their model.",
+    )
     return parser
 
 
@@ -133,9 +140,25 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_robots(args: argparse.Namespace) -> int:
+    from robustarm.models.robots import builtin_robots
+
+    robots = builtin_robots()
+    width = max(len(name) for name in robots)
+    print(f"{'robot':{width}s}  joints  source")
+    for info in robots.values():
+        print(f"{info.name:{width}s}  {info.joints:6d}  {info.source}: {info.description}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    commands = {"run": _cmd_run, "reproduce": _cmd_reproduce, "info": _cmd_info}
+    commands = {
+        "run": _cmd_run,
+        "reproduce": _cmd_reproduce,
+        "info": _cmd_info,
+        "robots": _cmd_robots,
+    }
     try:
         return commands[args.command](args)
     except ConfigError as exc:

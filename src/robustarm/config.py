@@ -40,12 +40,35 @@ class FrictionConfig:
 
 @dataclass(frozen=True)
 class PlantConfig:
-    """The true arm. ``params`` overrides the family's defaults (the seed's values)."""
+    """The true arm.
 
-    family: Literal["two_link"] = "two_link"
+    robot : a built-in robot (``robustarm robots`` lists them); ignored when ``urdf`` is set.
+    urdf : a URDF file (relative paths are relative to the experiment file), with
+    ``locked_joints`` held at zero and ``tip_frame`` carrying the payload.
+    params : overrides of a closed-form robot's parameters (defaults: the seed's values).
+    payload : a point mass at the tip [kg] (§3.3).
+    """
+
+    robot: str = "two_link"
+    urdf: str | None = None
+    locked_joints: tuple[str, ...] = ()
+    tip_frame: str = ""
     params: dict[str, float] = field(default_factory=dict)
     friction: FrictionConfig = field(default_factory=FrictionConfig)
-    payload: float = 0.0  # a point mass at the tip of the last link [kg] (§3.3)
+    payload: float = 0.0
+
+
+@dataclass(frozen=True)
+class TreeChangeConfig:
+    """One change to a rigid-body tree's parameters: ``new = old * value`` ("scale"),
+    ``old + value`` ("offset") or ``value`` ("replace"). target : a joint name, or "*" for
+    every joint; quantity : mass [kg], com [m], inertia [kg·m²], armature, joint_xyz [m]
+    (a joint's placement) or frame_xyz [m] (a frame's, with target a frame name)."""
+
+    target: str
+    quantity: Literal["mass", "com", "inertia", "armature", "joint_xyz", "frame_xyz"]
+    operation: Literal["scale", "offset", "replace"]
+    value: float | tuple[float, ...] | tuple[tuple[float, ...], ...]
 
 
 @dataclass(frozen=True)
@@ -57,12 +80,17 @@ class ModelConfig:
     eq. 2.69); ``"midpoint"`` puts each centre of mass at the middle of its link, l̂_i = â_i / 2.
     friction : the model's friction; by default the model assumes none.
     payload : the tip payload the model assumes [kg]; by default the plant's (a known payload).
+    robot : another built-in robot as the model (e.g. the SCARA's wrong tree); by default the
+    plant's robot, starting from the plant's parameters.
+    changes : changes to a rigid-body tree's inertial or geometric parameters (the wrong tree).
     """
 
     params: dict[str, float] = field(default_factory=dict)
     com: Literal["lengths_only", "midpoint"] = "lengths_only"
     friction: FrictionConfig = field(default_factory=FrictionConfig)
     payload: float | None = None
+    robot: str | None = None
+    changes: tuple[TreeChangeConfig, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -415,7 +443,13 @@ def load_experiment(path: str | Path, overrides: tuple[str, ...] = ()) -> Experi
     table = load_table(path)
     for assignment in overrides:
         apply_override(table, assignment)
-    return parse_section(ExperimentConfig, table)
+    config = parse_section(ExperimentConfig, table)
+    urdf = config.plant.urdf
+    if urdf is not None and not Path(urdf).is_absolute():
+        # A URDF named in a file is relative to that file, as an include would be.
+        resolved = str((Path(path).parent / urdf).resolve())
+        config = dataclasses.replace(config, plant=dataclasses.replace(config.plant, urdf=resolved))
+    return config
 
 
 def to_table(config: Any) -> dict[str, Any]:

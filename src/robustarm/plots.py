@@ -33,6 +33,17 @@ def _series_label(label: str, what: str) -> str:
     return f"{label}: {what}" if label else what
 
 
+def _units(runs: Sequence[Run], revolute: str, prismatic: str) -> str:
+    """The axis unit: ``revolute``, or both where a prismatic joint is plotted too."""
+    units = {u for _, result in runs for u in result.joint_units}
+    return f"{revolute}; {prismatic} for prismatic joints" if "m" in units else revolute
+
+
+def _joint(result: Result, i: int) -> str:
+    units = result.joint_units
+    return f"joint {i + 1}, prismatic" if i < len(units) and units[i] == "m" else f"joint {i + 1}"
+
+
 def _per_joint(
     ax: Axes, runs: Sequence[Run], values: Callable[[Result], Array], symbol: str, lw: float = 1.2
 ) -> None:
@@ -45,7 +56,7 @@ def _per_joint(
                 lw=lw,
                 color=OKABE_ITO[i % len(OKABE_ITO)],
                 ls=LINE_STYLES[r % len(LINE_STYLES)],
-                label=_series_label(label, f"${symbol}_{i + 1}$ (joint {i + 1})"),
+                label=_series_label(label, f"${symbol}_{i + 1}$ ({_joint(result, i)})"),
             )
 
 
@@ -53,13 +64,13 @@ def plot_error(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """Position error q̃ = q_d − q per joint [rad]."""
     _per_joint(ax, runs, lambda r: r.e, "\\tilde q")
     ax.axhline(0.0, color="0.6", lw=0.8)
-    ax.set(xlabel="time t [s]", ylabel="position error $q_d - q$ [rad]")
+    ax.set(xlabel="time t [s]", ylabel=f"position error $q_d - q$ [{_units(runs, 'rad', 'm')}]")
 
 
 def plot_torque(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """Control torque u per joint [N·m]."""
     _per_joint(ax, runs, lambda r: r.tau, "u", lw=0.8)
-    ax.set(xlabel="time t [s]", ylabel="control torque u [N·m]")
+    ax.set(xlabel="time t [s]", ylabel=f"control torque u [{_units(runs, 'N·m', 'N')}]")
 
 
 def plot_rho(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
@@ -139,8 +150,8 @@ def plot_phase(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
                     label=f"sliding line $z_{i + 1} = 0$",
                 )
     ax.set(
-        xlabel="position error $\\tilde q$ [rad]",
-        ylabel="velocity error $\\dot{\\tilde q}$ [rad/s]",
+        xlabel=f"position error $\\tilde q$ [{_units(runs, 'rad', 'm')}]",
+        ylabel=f"velocity error $\\dot{{\\tilde q}}$ [{_units(runs, 'rad/s', 'm/s')}]",
     )
 
 
@@ -214,6 +225,7 @@ def _tail(result: Result, seconds: float) -> Result:
         dq_ref=result.dq_ref[keep],
         ddq_ref=result.ddq_ref[keep],
         tau=result.tau[keep],
+        joint_units=result.joint_units,
     )
 
 

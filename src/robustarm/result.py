@@ -32,6 +32,7 @@ class Result:
     ddq_ref: Array
     tau: Array
     signals: dict[str, Array] = field(default_factory=dict)
+    joint_units: tuple[str, ...] = ()  # "rad" or "m" per joint, where the model says
     dt_control: float = 1e-3
     diverged: bool = False
     message: str = ""
@@ -73,7 +74,8 @@ class Result:
     def save(self, folder: str | Path) -> None:
         """Write ``series.npz`` and ``metrics.json`` into an existing folder."""
         folder = Path(folder)
-        np.savez_compressed(folder / "series.npz", **self.series())  # type: ignore[arg-type]
+        arrays = {**self.series(), "joint_units": np.array(self.joint_units, dtype=str)}
+        np.savez_compressed(folder / "series.npz", **arrays)  # type: ignore[arg-type]
         text = json.dumps(to_json(self.metrics()), indent=2)
         (folder / "metrics.json").write_text(text + "\n", encoding="utf-8")
 
@@ -85,9 +87,11 @@ class Result:
             arrays = {key: data[key] for key in data.files}
         metrics = json.loads((folder / "metrics.json").read_text(encoding="utf-8"))
         t = arrays["t"]
+        units = tuple(str(u) for u in arrays.pop("joint_units", np.array([], dtype=str)))
         return cls(
             **{name: arrays[name] for name in SERIES_NAMES if name not in ("e", "de")},
             signals={k: v for k, v in arrays.items() if k not in SERIES_NAMES},
+            joint_units=units,
             dt_control=float(t[1] - t[0]) if t.size > 1 else 1e-3,
             diverged=bool(metrics.get("diverged", False)),
             message=str(metrics.get("message", "")),

@@ -16,7 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.build import PAYLOAD_FIELD, Experiment, build
+from robustarm.build import Experiment, build
+from robustarm.build_robot import PAYLOAD_FIELD
 from robustarm.config import (
     ComputedTorqueConfig,
     ConfigError,
@@ -78,10 +79,15 @@ def describe(experiment: Experiment) -> str:
     """One line of the parameters a reader needs beside a plot."""
     c = experiment.config
     ctrl = c.controller
-    parts = [f"plant {c.plant.family} {dict(c.plant.params) or 'seed defaults'}"]
+    robot = c.plant.urdf or c.plant.robot
+    parts = [f"plant {robot} {dict(c.plant.params) or 'default parameters'}"]
     if c.plant.payload:
         parts[-1] += f" + payload {c.plant.payload:g} kg"
-    model = f"controller's model: {dict(c.model.params) or 'same parameters'} ({c.model.com})"
+    model = f"controller's model: {c.model.robot or robot} {dict(c.model.params) or ''}".rstrip()
+    if c.model.com != "lengths_only":
+        model += f" (centres of mass: {c.model.com})"
+    if c.model.changes:
+        model += f", {len(c.model.changes)} tree changes"
     if c.model.payload is not None:
         model += f", payload {c.model.payload:g} kg"
     parts.append(model)

@@ -130,6 +130,7 @@ def simulate(
     return Result(
         **arrays,
         signals={key: np.asarray(value, dtype=float) for key, value in signals.items()},
+        joint_units=tuple(getattr(plant.model, "joint_units", ())),
         dt_control=dt_control,
         diverged=diverged,
         message=message,

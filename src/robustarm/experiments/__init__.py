@@ -106,6 +106,37 @@ FIGURES = {
             "seed_robust_payload",
             "rho",
         ),
+        _one(
+            "fig4_3",
+            "Fig. 4.3: SCARA, error convergence with chattering (K = 1000, ε = 0)",
+            "seed_scara_k1000",
+            "error",
+        ),
+        _one("fig4_4", "Fig. 4.4: SCARA, ρ with chattering", "seed_scara_k1000", "rho"),
+        _one(
+            "fig4_5",
+            "Fig. 4.5: SCARA, controller output with chattering",
+            "seed_scara_k1000",
+            "torque",
+        ),
+        _one(
+            "fig4_6",
+            "Fig. 4.6: SCARA, controller output without chattering (ε = 0.07)",
+            "seed_scara_k1000_eps007",
+            "torque",
+        ),
+        _one(
+            "fig4_7",
+            "Fig. 4.7: SCARA, error convergence without chattering (ε = 0.07)",
+            "seed_scara_k1000_eps007",
+            "error",
+        ),
+        _one(
+            "fig4_8",
+            "Fig. 4.8: SCARA, ρ without chattering (ε = 0.07)",
+            "seed_scara_k1000_eps007",
+            "rho",
+        ),
     )
 }
 

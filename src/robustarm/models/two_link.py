@@ -11,11 +11,13 @@ kernels can be compiled later; :class:`TwoLinkArm` wraps them.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from robustarm.models.assemble import square as _square
+from robustarm.models.assemble import unpack as _unpack
+from robustarm.models.assemble import vector as _vector
 from robustarm.models.base import Array
 from robustarm.models.friction import Friction
 
@@ -65,29 +67,6 @@ class TwoLinkParams:
     def as_array(self) -> Array:
         """The packed parameter vector theta : (16,) in :data:`PARAMETER_NAMES` order."""
         return np.array([getattr(self, name) for name in PARAMETER_NAMES])
-
-
-def _unpack(theta: Array) -> tuple[Array, ...]:
-    return tuple(np.moveaxis(np.asarray(theta, dtype=float), -1, 0))
-
-
-def _square(rows: Sequence[Sequence[Array | float]]) -> Array:
-    """Assemble a (..., m, m) array from m × m entries that broadcast against each other."""
-    shape = np.broadcast_shapes(*(np.shape(x) for row in rows for x in row))
-    out = np.empty((*shape, len(rows), len(rows)))
-    for i, row in enumerate(rows):
-        for j, x in enumerate(row):
-            out[..., i, j] = x
-    return out
-
-
-def _vector(entries: Sequence[Array | float]) -> Array:
-    """Assemble a (..., m) array from m entries that broadcast against each other."""
-    shape = np.broadcast_shapes(*(np.shape(x) for x in entries))
-    out = np.empty((*shape, len(entries)))
-    for i, x in enumerate(entries):
-        out[..., i] = x
-    return out
 
 
 def mass_matrix(theta: Array, q: Array) -> Array:

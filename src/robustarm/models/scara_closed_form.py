@@ -1,0 +1,210 @@
+"""The closed-form SCARA (RRPR) dynamics: the textbook equations, from eq. 2.34, 2.38, 2.51.
+
+Joints ϑ1, ϑ2 [rad] about z, d3 [m] along +z, ϑ4 [rad] about z; gravity along −z. Links 3
+(quill) and 4 (flange) have their centres of mass on the axis of joints 3–4, at horizontal
+distance a2 from joint 2. With M = m3 + m4 and c2 = cos ϑ2::
+
+    b11 = I1 + m1 l1² + I2 + m2 (a1² + l2² + 2 a1 l2 c2) + M (a1² + a2² + 2 a1 a2 c2) + I3 + I4
+    b12 = I2 + m2 (l2² + a1 l2 c2) + M (a2² + a1 a2 c2) + I3 + I4
+    b22 = I2 + m2 l2² + M a2² + I3 + I4
+    b14 = b24 = b44 = I4,   b33 = M,   b13 = b23 = b34 = 0
+
+Only b11 and b12 depend on q (through ϑ2), so the Christoffel symbols (eq. 2.51) leave the
+two-link pattern with h = −(m2 l2 + M a2) a1 sin ϑ2:
+c11 = h ϑ̇2, c12 = h (ϑ̇1 + ϑ̇2), c21 = −h ϑ̇1, all other c_ij = 0.
+Gravity acts on the prismatic joint only: g3 = M g; U = g (m1 z1 + m2 z2 + m3 (z3 + d3) +
+m4 (z4 + d3)), where z_i is the height of link i's centre of mass at q = 0.
+
+As in :mod:`robustarm.models.two_link`, the kernels are functions of a packed parameter array
+``theta : (..., 19)`` (order :data:`PARAMETER_NAMES`) and broadcast over batch axes. Motors are
+not modelled (the seed gives none for the SCARA).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from robustarm.models.assemble import square as _square
+from robustarm.models.assemble import unpack as _unpack
+from robustarm.models.assemble import vector as _vector
+from robustarm.models.base import Array
+from robustarm.models.friction import Friction
+from robustarm.models.scara import JOINT_NAMES, JOINT_UNITS, REAL, ScaraGeometry
+
+PARAMETER_NAMES = (
+    "a1", "a2", "l1", "l2", "m1", "m2", "m3", "m4",
+    "I1", "I2", "I3", "I4", "z1", "z2", "z3", "z4", "g", "m_p", "z_p",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ScaraParams:
+    """Every parameter of the closed form, SI units; :func:`params_from_geometry` gives the
+    real and wrong trees of §4.2.
+
+    a1, a2 : horizontal axis-to-axis lengths [m]; l1, l2 : distance of link 1's and link 2's
+    centre of mass from their joint axis [m]; m1..m4 : link masses [kg]; I1..I4 : link inertias
+    about the vertical axis through their centre of mass [kg·m²]; z1..z4 : heights of the
+    centres of mass at q = 0 [m] (they only enter U); g : gravity [m/s²]; m_p : a payload, a
+    point mass on the axis of joint 4 at the tip [kg], at height z_p when q = 0 [m].
+    """
+
+    a1: float
+    a2: float
+    l1: float
+    l2: float
+    m1: float
+    m2: float
+    m3: float
+    m4: float
+    I1: float
+    I2: float
+    I3: float
+    I4: float
+    z1: float
+    z2: float
+    z3: float
+    z4: float
+    g: float = 9.81
+    m_p: float = 0.0
+    z_p: float = 0.0
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = float(getattr(self, f.name))
+            if not np.isfinite(value):
+                raise ValueError(f"{f.name} = {value!r}: expected a finite number")
+            if not f.name.startswith(("z", "g")) and value < 0:
+                raise ValueError(f"{f.name} = {value!r}: expected a non-negative value")
+            object.__setattr__(self, f.name, value)
+
+    def as_array(self) -> Array:
+        """The packed parameter vector theta : (19,) in :data:`PARAMETER_NAMES` order."""
+        return np.array([getattr(self, name) for name in PARAMETER_NAMES])
+
+
+def params_from_geometry(geometry: ScaraGeometry = REAL, *, g: float = 9.81) -> ScaraParams:
+    """The closed-form parameters of the solids described in :mod:`robustarm.models.scara`.
+
+    Written out from the shapes (bars a_i × w × h, cylinders r² π a_i, density ρ) rather than
+    taken from the tree's bodies, so the two implementations share only the geometry.
+    """
+    G = geometry
+    rho, w, h = G.density, G.arm_width, G.arm_height
+    m1, m2 = rho * G.a1 * w * h, rho * G.a2 * w * h
+    m3 = rho * np.pi * G.quill_radius**2 * G.a3
+    m4 = rho * np.pi * G.flange_radius**2 * G.a4
+    top = G.base_length + h  # height of link 2's lower face = joint 3's frame at q3 = 0
+    return ScaraParams(
+        a1=G.a1,
+        a2=G.a2,
+        l1=G.a1 / 2,
+        l2=G.a2 / 2,
+        m1=m1,
+        m2=m2,
+        m3=m3,
+        m4=m4,
+        I1=m1 * (G.a1**2 + w**2) / 12,
+        I2=m2 * (G.a2**2 + w**2) / 12,
+        I3=m3 * G.quill_radius**2 / 2,
+        I4=m4 * G.flange_radius**2 / 2,
+        z1=G.base_length + h / 2,
+        z2=top + h / 2,
+        z3=top - G.a3 / 2,
+        z4=top - G.a3 - G.a4 / 2,
+        g=g,
+        z_p=top - G.a3 - G.a4,
+    )
+
+
+def mass_matrix(theta: Array, q: Array) -> Array:
+    """B(q) : (..., 4, 4) (eq. 2.34, entries in the module docstring)."""
+    a1, a2, l1, l2, m1, m2, m3, m4, I1, I2, I3, I4, *_rest = _unpack(theta)
+    M = m3 + m4 + _rest[-2]  # the payload rides with the quill and the flange, on their axis
+    c2 = np.cos(q[..., 1])
+    b22 = I2 + m2 * l2**2 + M * a2**2 + I3 + I4
+    b12 = b22 + (m2 * l2 + M * a2) * a1 * c2
+    b11 = I1 + m1 * l1**2 + b22 + (m2 + M) * a1**2 + 2 * (m2 * l2 + M * a2) * a1 * c2
+    zero = np.zeros_like(c2)
+    return _square(
+        [
+            [b11, b12, zero, I4],
+            [b12, b22, zero, I4],
+            [zero, zero, M, zero],
+            [I4, I4, zero, I4],
+        ]
+    )
+
+
+def coriolis(theta: Array, q: Array, dq: Array) -> Array:
+    """C(q, q̇) : (..., 4, 4), Christoffel form (eq. 2.51), h = −(m2 l2 + M a2) a1 s2."""
+    a1, a2, _l1, l2, _m1, m2, m3, m4, *_rest = _unpack(theta)
+    h = -(m2 * l2 + (m3 + m4 + _rest[-2]) * a2) * a1 * np.sin(q[..., 1])
+    dq1, dq2 = dq[..., 0], dq[..., 1]
+    zero = np.zeros(np.broadcast_shapes(np.shape(h), np.shape(dq1)))
+    return _square(
+        [
+            [h * dq2, h * (dq1 + dq2), zero, zero],
+            [-h * dq1, zero, zero, zero],
+            [zero, zero, zero, zero],
+            [zero, zero, zero, zero],
+        ]
+    )
+
+
+def gravity(theta: Array, q: Array) -> Array:
+    """g(q) : (..., 4): only the prismatic joint carries weight, g3 = (m3 + m4) g."""
+    *_, m3, m4, _I1, _I2, _I3, _I4, _z1, _z2, _z3, _z4, g, m_p, _z_p = _unpack(theta)
+    zero = np.zeros(np.broadcast_shapes(np.shape(g), q.shape[:-1]))
+    return _vector([zero, zero, (m3 + m4 + m_p) * g + zero, zero])
+
+
+def potential_energy(theta: Array, q: Array) -> Array:
+    """U(q) : (...) [J] (eq. 2.38), heights along +z from the world origin."""
+    *_, m1, m2, m3, m4, _I1, _I2, _I3, _I4, z1, z2, z3, z4, g, m_p, z_p = _unpack(theta)
+    d3 = q[..., 2]
+    return g * (m1 * z1 + m2 * z2 + m3 * (z3 + d3) + m4 * (z4 + d3) + m_p * (z_p + d3))
+
+
+@dataclass(frozen=True)
+class ScaraArm:
+    """The closed-form SCARA as a :class:`~robustarm.models.base.Model` (default: the real tree).
+
+    ``theta`` is ``(19,)`` for one arm or ``(B, 19)`` for a batch; ``q`` broadcasts against it.
+    A wrong model is ``ScaraArm(params_from_geometry(WRONG))`` or
+    ``ScaraArm(dataclasses.replace(params, m2=0.2))``.
+    """
+
+    params: ScaraParams = field(default_factory=lambda: params_from_geometry(REAL))
+    joint_friction: Friction = field(default_factory=Friction)
+    theta: Array = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        self.joint_friction.check_size(4)
+        object.__setattr__(self, "theta", self.params.as_array())
+
+    n = 4
+    joint_names = JOINT_NAMES
+    joint_units = JOINT_UNITS
+
+    def mass_matrix(self, q: Array) -> Array:
+        return mass_matrix(self.theta, np.asarray(q, dtype=float))
+
+    def coriolis(self, q: Array, dq: Array) -> Array:
+        return coriolis(self.theta, np.asarray(q, dtype=float), np.asarray(dq, dtype=float))
+
+    def gravity(self, q: Array) -> Array:
+        return gravity(self.theta, np.asarray(q, dtype=float))
+
+    def friction(self, dq: Array) -> Array:
+        return self.joint_friction(dq)
+
+    def potential_energy(self, q: Array) -> Array:
+        return potential_energy(self.theta, np.asarray(q, dtype=float))
+
+    def with_payload(self, mass: float) -> ScaraArm:
+        """The same arm carrying a point mass [kg] at the tip, on the axis of joint 4."""
+        return dataclasses.replace(self, params=dataclasses.replace(self.params, m_p=mass))
