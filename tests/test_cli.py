@@ -144,3 +144,35 @@ def test_reproduce_a_comparison_figure(tmp_path) -> None:
     assert "| PD+ |" in table and "| robust |" in table and "settling time" in table
     for run in ("seed_pdplus_payload", "seed_robust_payload"):
         assert (folder / run / "metrics.json").is_file()
+
+
+def test_robots_lists_the_built_in_robots() -> None:
+    out = robustarm("robots")
+    assert out.returncode == 0, out.stderr
+    for name, joints in (("two_link", 2), ("scara_pinocchio", 4), ("panda", 7), ("ur5", 6)):
+        line = next(line for line in out.stdout.splitlines() if line.startswith(name + " "))
+        assert f" {joints} " in line
+
+
+@pytest.mark.parametrize("experiment", ["panda_robust", "ur5_computed_torque", "seed_scara_k1000"])
+def test_tree_robots_run_from_the_cli(tmp_path, experiment: str) -> None:
+    out = robustarm(
+        "run", experiment, "--out", str(tmp_path / "run"), "--set", "simulation.t_final=0.05"
+    )
+    assert out.returncode == 0, out.stderr
+    metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    assert metrics["diverged"] is False
+
+
+def test_missing_or_malformed_urdf_exits_2_naming_the_file(tmp_path) -> None:
+    experiment = tmp_path / "urdf.toml"
+    experiment.write_text(
+        '[plant]\nurdf = "arm.urdf"\n[trajectory]\ntype = "hold"\nposition = [0.0]\n'
+        '[controller]\ntype = "computed_torque"\nKp = [1.0]\nKd = [1.0]\n'
+    )
+    out = robustarm("run", str(experiment), "--out", str(tmp_path / "run"))
+    assert out.returncode == 2 and "arm.urdf" in out.stderr and "Traceback" not in out.stderr
+    (tmp_path / "arm.urdf").write_text("<robot name='x'><link name='a'></robot")
+    out = robustarm("run", str(experiment), "--out", str(tmp_path / "run"))
+    assert out.returncode == 2 and "arm.urdf" in out.stderr and "Traceback" not in out.stderr
+    assert not (tmp_path / "run").exists()
