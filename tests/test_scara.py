@@ -141,6 +141,8 @@ def test_tip_payload_closed_form_equals_tree(rng) -> None:
     np.testing.assert_allclose(closed.coriolis(q, dq), tree.coriolis(q, dq), atol=1e-12)
     np.testing.assert_allclose(closed.gravity(q), tree.gravity(q), atol=1e-12)
     assert closed.gravity(q)[0, 2] == pytest.approx(ScaraArm().gravity(q)[0, 2] + 0.3 * 9.81)
-    np.testing.assert_allclose(closed.potential_energy(q) - ScaraArm().potential_energy(q),
-                               tree.potential_energy(q) - scara_tree().potential_energy(q),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        closed.potential_energy(q) - ScaraArm().potential_energy(q),
+        tree.potential_energy(q) - scara_tree().potential_energy(q),
+        atol=1e-12,
+    )

@@ -99,8 +99,10 @@ def _bounds_section(experiment: Experiment) -> list[str]:
     if np.isnan(rho.rho0):
         lines.append("  the bound-based ρ does not exist: α ≥ 1 (eq. 3.30 fails)")
     elif K_norm > 0:
-        lines.append(f"  designed ρ = {rho.rho0:.4g} + {rho.rho1:.4g}·‖ξ‖ rad/s² (eq. 3.34, "
-                     f"‖K‖ = {K_norm:.4g})")
+        lines.append(
+            f"  designed ρ = {rho.rho0:.4g} + {rho.rho1:.4g}·‖ξ‖ rad/s² (eq. 3.34, "
+            f"‖K‖ = {K_norm:.4g})"
+        )
     if isinstance(controller, PDPlus):
         ref0 = experiment.trajectory(0.0)
         q0 = np.zeros(plant.n) if sim.q0 is None else np.asarray(sim.q0)
