@@ -364,7 +364,16 @@ def test_two_models_never_share_data(rng) -> None:
 
 def test_builtin_robots_load_with_their_joint_counts() -> None:
     robots = builtin_robots()
-    assert set(robots) == {"two_link", "scara", "scara_pinocchio", "panda", "ur5"}
+    assert set(robots) == {
+        "two_link",
+        "two_link_pinocchio",
+        "scara",
+        "scara_wrong",
+        "scara_pinocchio",
+        "scara_pinocchio_wrong",
+        "panda",
+        "ur5",
+    }
     assert robots["panda"].joints == 7 and robots["ur5"].joints == 6
     assert robots["scara_pinocchio"].source == "Pinocchio tree, §4.1"
     for name, info in robots.items():
