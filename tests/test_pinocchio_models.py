@@ -367,15 +367,18 @@ def test_builtin_robots_load_with_their_joint_counts() -> None:
     assert set(robots) == {
         "two_link",
         "two_link_pinocchio",
+        "two_link_lagrange",
         "scara",
         "scara_wrong",
         "scara_pinocchio",
         "scara_pinocchio_wrong",
+        "scara_lagrange",
         "panda",
         "ur5",
     }
     assert robots["panda"].joints == 7 and robots["ur5"].joints == 6
     assert robots["scara_pinocchio"].source == "Pinocchio tree, §4.1"
+    assert robots["scara_lagrange"].source == "Lagrangian chain, §2.1"
     for name, info in robots.items():
         model = load_robot(name)
         assert isinstance(model, Model)

@@ -11,18 +11,28 @@ from robustarm.models.base import (
     total_energy,
 )
 from robustarm.models.friction import Friction
+from robustarm.models.lagrange import LagrangianChain
+from robustarm.models.robots import builtin_robots, load_robot
+from robustarm.models.serial_chain import DHJoint, Link, Rotor, SerialChain
 from robustarm.models.two_link import TwoLinkArm, TwoLinkParams
 
 __all__ = [
+    "DHJoint",
     "Friction",
+    "LagrangianChain",
+    "Link",
     "Model",
+    "Rotor",
+    "SerialChain",
     "TwoLinkArm",
     "TwoLinkParams",
     "bias_forces",
+    "builtin_robots",
     "christoffel_coriolis",
     "forward_dynamics",
     "inverse_dynamics",
     "kinetic_energy",
+    "load_robot",
     "mass_matrix_rate",
     "total_energy",
 ]

@@ -1,7 +1,7 @@
 """The built-in robots, by name: what each is and where it comes from, and a loader.
 
-Listing the robots needs nothing beyond numpy; loading a Pinocchio one imports Pinocchio (and
-example-robot-data for the URDF robots) only then.
+Listing the robots needs nothing beyond numpy; loading one imports its family only then
+(Pinocchio, and example-robot-data for the URDF robots).
 """
 
 from __future__ import annotations
@@ -49,6 +49,19 @@ def _scara_pinocchio(wrong: bool = False) -> Model:
     return scara_tree(WRONG if wrong else REAL)
 
 
+def _two_link_lagrange() -> Model:
+    from robustarm.models.lagrange import LagrangianChain
+    from robustarm.models.two_link import TwoLinkParams
+
+    return LagrangianChain.two_link(TwoLinkParams())
+
+
+def _scara_lagrange() -> Model:
+    from robustarm.models.lagrange import LagrangianChain
+
+    return LagrangianChain.scara()  # the real tree's parameters
+
+
 def _example_robot_urdf(relative: str) -> str:
     """The path of a URDF shipped with example-robot-data (without loading its meshes, which
     ``example_robot_data.load`` does and which take most of its ~0.6 s)."""
@@ -82,6 +95,12 @@ _ROBOTS: dict[str, tuple[RobotInfo, Callable[[], Model]]] = {
             _two_link_pinocchio,
         ),
         (
+            RobotInfo(
+                "two_link_lagrange", 2, "Lagrangian chain, §2.1", "the seed's 2R as a DH chain"
+            ),
+            _two_link_lagrange,
+        ),
+        (
             RobotInfo("scara", 4, "closed form, §4.1", "the SCARA (RRPR), real tree geometry"),
             _scara,
         ),
@@ -96,6 +115,12 @@ _ROBOTS: dict[str, tuple[RobotInfo, Callable[[], Model]]] = {
         (
             RobotInfo("scara_pinocchio_wrong", 4, "Pinocchio tree, §4.2", "the SCARA, wrong tree"),
             lambda: _scara_pinocchio(wrong=True),
+        ),
+        (
+            RobotInfo(
+                "scara_lagrange", 4, "Lagrangian chain, §2.1", "the SCARA as a DH chain, real tree"
+            ),
+            _scara_lagrange,
         ),
         (
             RobotInfo(
