@@ -1,0 +1,97 @@
+"""``robustarm campaign`` as a user runs it: help, bad files (exit 2, clear message), summary."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+GOOD = """
+base = "seed_ct_uncertain"
+samples = 2
+chunk_size = 1
+[set]
+"simulation.t_final" = 0.05
+[[distributions]]
+type = "relative"
+target = "plant.params.m_l2"
+percent = 20
+"""
+
+
+def robustarm(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "robustarm", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+def test_help() -> None:
+    out = robustarm("campaign", "--help")
+    assert out.returncode == 0, out.stderr
+    for words in ("usage: robustarm campaign", "--resume", "--cluster", "summary DIR"):
+        assert words in out.stdout
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        (GOOD.replace("samples", "sample"), ["sample:", "unknown key", "samples"]),
+        (GOOD.replace("samples = 2", 'samples = "two"'), ["samples = 'two'", "an integer"]),
+        (GOOD.replace('"relative"', '"gaussian"'), ["distributions[0].type", "'gaussian'"]),
+        (GOOD.replace("percent = 20", ""), ["distributions[0].percent is missing"]),
+        (
+            GOOD + '[grid]\n"controller.Kp" = [49, 68]\n',
+            ["grid point 0 (Kp=49)", "controller.Kp = 49"],
+        ),
+        (GOOD + '[grid]\n"controller.Kp" = 49\n', ["grid.controller.Kp = 49", "list"]),
+        (GOOD.replace("seed_ct_uncertain", "no_such"), ["base = 'no_such'", "bundled"]),
+        (
+            GOOD + '[grid.variants.v.set]\n"controller.colour" = 1\n',
+            ["grid point 0 (v)", "controller.colour", "unknown key"],
+        ),
+        (
+            GOOD + '[grid.variants.v.replace]\ncontroller = {type = "computed_torque"}\n',
+            ["controller.Kp is missing"],
+        ),
+        (GOOD.replace("m_l2", "m_l9"), ["m_l9", "unknown parameter"]),
+        ("samples = [", ["not valid TOML"]),
+    ],
+)
+def test_bad_campaign_files_exit_2_with_the_reason(tmp_path, text, words) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text(text, encoding="utf-8")
+    out = robustarm("campaign", str(path), "--out", str(tmp_path / "out"))
+    assert out.returncode == 2, out.stdout + out.stderr
+    assert "Traceback" not in out.stderr
+    assert str(path) in out.stderr
+    for word in words:
+        assert word in out.stderr, (word, out.stderr)
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_arguments_exit_2(tmp_path) -> None:
+    for args, words in (
+        (["campaign", "summary", str(tmp_path)], "not a campaign folder"),
+        (["campaign", "summary"], "expected the campaign folder"),
+        (["campaign", "seed_payload"], "--out DIR is required"),
+        (["campaign", str(tmp_path / "none.toml"), "--out", str(tmp_path)], "cannot read"),
+    ):
+        out = robustarm(*args)
+        assert out.returncode == 2 and words in out.stderr, (args, out.stderr)
+
+
+def test_run_then_summary(tmp_path) -> None:
+    path = tmp_path / "good.toml"
+    sweep = '[grid]\n"distributions.m_l2.percent" = [10, 20]\n"simulation.substeps" = [1, 2]\n'
+    path.write_text(GOOD.replace("percent = 20", 'percent = 20\nname = "m_l2"') + sweep)
+    out = robustarm("campaign", str(path), "--out", str(tmp_path / "c"), "--workers", "1")
+    assert out.returncode == 0, out.stderr
+    assert "8 of 8 runs" in out.stdout and "median e [rad]" in out.stdout
+    assert "percent=20, substeps=2" in out.stdout
+    for name in ("success_vs_uncertainty.png", "heatmap_grid.png", "worst_error.png"):
+        assert (tmp_path / "c" / "summary" / name).is_file(), name
+    again = robustarm("campaign", "summary", str(tmp_path / "c"), "--tolerance", "10")
+    assert again.returncode == 0, again.stderr
+    assert "ok ≤10" in again.stdout and "100 %" in again.stdout
+    assert (tmp_path / "c" / "summary" / "late_error.png").is_file()
