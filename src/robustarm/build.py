@@ -19,11 +19,14 @@ from robustarm.config import (
     HoldConfig,
     NonlinearKdConfig,
     NonlinearKpConfig,
+    PDGravityConfig,
     PDPlusConfig,
     QuinticConfig,
     RaisedCosineConfig,
     RhoConfig,
     SinusoidConfig,
+    SlidingModeConfig,
+    SlotineLiConfig,
     TrajectoryConfig,
 )
 from robustarm.control import (
@@ -40,6 +43,9 @@ from robustarm.control import (
     RhoLaw,
     RobustInverseDynamics,
 )
+from robustarm.control.pd_gravity import PDGravity
+from robustarm.control.sliding_mode import SlidingMode
+from robustarm.control.slotine_li import SlotineLi
 from robustarm.models.base import Model
 from robustarm.plant import Plant
 from robustarm.simulate import check_options
@@ -99,6 +105,14 @@ def build_controller(config: ExperimentConfig, model: Model) -> Controller:
         return ComputedTorque(model, np.asarray(c.Kp), np.asarray(c.Kd))
     if isinstance(c, PDPlusConfig):
         return PDPlus(model, build_gain(c.Kp), build_gain(c.Kd))
+    if isinstance(c, PDGravityConfig):
+        return PDGravity(model, np.asarray(c.Kp), np.asarray(c.Kd))
+    if isinstance(c, SlidingModeConfig):
+        return SlidingMode(
+            model, np.asarray(c.Lambda), np.asarray(c.Kd), np.asarray(c.k), np.asarray(c.phi)
+        )
+    if isinstance(c, SlotineLiConfig):
+        return SlotineLi(model, np.asarray(c.Lambda), np.asarray(c.Kd), np.asarray(c.Gamma))
     P = None if c.P is None else np.asarray(c.P)
     return RobustInverseDynamics(
         model,

@@ -14,8 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from robustarm import __version__
+from robustarm.campaign.cli import add_campaign_commands, cmd_campaign
 from robustarm.config import ConfigError, load_experiment
 from robustarm.experiments import FIGURES, bundled_experiments, resolve_experiment
+from robustarm.view_cli import VIEW_COMMANDS, add_view_commands
 
 EXIT_BAD_INPUT = 2
 
@@ -81,12 +83,46 @@ def _parser() -> argparse.ArgumentParser:
     )
     _add_experiment_arguments(info)
 
+    compare = sub.add_parser(
+        "compare",
+        help="run several controllers on the same plant, trajectory and conditions",
+        description="Run each experiment (they may differ in [controller] only) and write DIR "
+        "with a run folder each, comparison.md (also printed) and overlay plots of error, "
+        "torque and ρ.",
+    )
+    compare.add_argument(
+        "experiments",
+        nargs="+",
+        metavar="EXPERIMENT",
+        help="experiment TOML files or names of bundled experiments",
+    )
+    compare.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    compare.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a field in every experiment",
+    )
+
+    derive = sub.add_parser(
+        "derive",
+        help="print a robot's equations of motion derived by the Lagrange formulation",
+        description="Derive the robot's model symbolically (sympy) by the Lagrange formulation "
+        "(eq. 2.20–2.51) and print τ, the parameter vector π and the regressor Y (eq. 2.68–2.71).",
+    )
+    derive.add_argument("robot", help="two_link or scara")
+    derive.add_argument("--latex", action="store_true", help="print LaTeX instead of plain text")
+
     sub.add_parser(
         "robots",
         help="list the built-in robots",
         description="List the built-in robots an experiment's [plant] robot = ... can name, with "
         "their joint count and the source of their model.",
     )
+    add_campaign_commands(sub)
+    add_view_commands(sub)
     return parser
 
 
@@ -140,6 +176,27 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from robustarm.compare import compare
+
+    configs = [
+        load_experiment(resolve_experiment(name), tuple(args.overrides))
+        for name in args.experiments
+    ]
+    print(compare(configs, args.out))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _cmd_derive(args: argparse.Namespace) -> int:
+    from robustarm.derive import ROBOTS, derive_text
+
+    if args.robot not in ROBOTS:
+        raise ConfigError(f"derive {args.robot!r}: expected one of {', '.join(sorted(ROBOTS))}")
+    print(derive_text(args.robot, latex=args.latex), end="")
+    return 0
+
+
 def _cmd_robots(args: argparse.Namespace) -> int:
     from robustarm.models.robots import builtin_robots
 
@@ -158,6 +215,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         "reproduce": _cmd_reproduce,
         "info": _cmd_info,
         "robots": _cmd_robots,
+        "derive": _cmd_derive,
+        "compare": _cmd_compare,
+        "campaign": cmd_campaign,
+        **VIEW_COMMANDS,
     }
     try:
         return commands[args.command](args)

@@ -224,7 +224,44 @@ class PDPlusConfig:
     )
 
 
-ControllerConfig = ComputedTorqueConfig | RobustConfig | PDPlusConfig
+@dataclass(frozen=True)
+class PDGravityConfig:
+    """PD with gravity compensation, u = K_P q̃ + K_D q̃̇ + ĝ(q) (a baseline)."""
+
+    type: Literal["pd_gravity"]
+    Kp: tuple[float, ...] | tuple[tuple[float, ...], ...]
+    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
+class SlidingModeConfig:
+    """Slotine's sliding mode with a saturation layer: s = q̃̇ + Λq̃, switching gains k, widths φ."""
+
+    type: Literal["sliding_mode"]
+    Lambda: tuple[float, ...]
+    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
+    k: tuple[float, ...]
+    phi: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class SlotineLiConfig:
+    """Slotine–Li adaptive control with the model's regressor; Gamma : one gain per parameter."""
+
+    type: Literal["slotine_li"]
+    Lambda: tuple[float, ...]
+    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
+    Gamma: tuple[float, ...]
+
+
+ControllerConfig = (
+    ComputedTorqueConfig
+    | RobustConfig
+    | PDPlusConfig
+    | PDGravityConfig
+    | SlidingModeConfig
+    | SlotineLiConfig
+)
 
 
 @dataclass(frozen=True)

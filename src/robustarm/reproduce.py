@@ -15,6 +15,7 @@ from robustarm.config import load_experiment
 from robustarm.experiments import FIGURES, bundled_experiments
 from robustarm.metrics import SETTLING_TOLERANCE
 from robustarm.plots import figure
+from robustarm.report import write_index, write_report
 from robustarm.result import Result
 from robustarm.runs import atomic_folder, describe, lyapunov_of, run_experiment, write_run
 
@@ -84,6 +85,9 @@ def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
                 (folder / "comparison.md").write_text(table + "\n", encoding="utf-8")
                 lines += ["", "## Comparison", "", table]
             (folder / "NOTES.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    for name in names:  # reports last: each sees its finished folder, the index all of them
+        write_report(out / name)
+    write_index(out)
     return rows
 
 
@@ -95,16 +99,19 @@ def comparison_table(runs: Sequence[tuple[str, Result]]) -> str:
 
     header = (
         f"| run | settling time into ±{SETTLING_TOLERANCE:g} rad [s] | late RMS e [rad] | "
-        "late max \\|e\\| [rad] | max \\|u\\| [N·m] | TV(u) [N·m] |"
+        "late max \\|e\\| [rad] | max \\|u\\| [N·m] | TV(u) [N·m] | effort ∫‖u‖²dt [N²·m²·s] "
+        "| ρ final |"
     )
-    lines = [header, "|---|---|---|---|---|---|"]
+    lines = [header, "|---|---|---|---|---|---|---|---|"]
     for label, result in runs:
         m = result.metrics()
         settle = "never" if np.isnan(m["settling_time"]) else f"{m['settling_time']:.3f}"
+        rho = f"{m['rho_final']:.4g}" if "rho_final" in m else "–"
         lines.append(
             f"| {label} | {settle} | {per_joint(m['late_rms_error'], '.2e')} | "
             f"{per_joint(m['late_max_error'], '.2e')} | {per_joint(m['max_torque'], '.1f')} | "
-            f"{per_joint(m['torque_total_variation'], '.3g')} |"
+            f"{per_joint(m['torque_total_variation'], '.3g')} | {float(m['control_effort']):.3g} "
+            f"| {rho} |"
         )
     return "\n".join(lines)
 

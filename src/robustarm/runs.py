@@ -22,6 +22,7 @@ from robustarm.config import (
     ComputedTorqueConfig,
     ConfigError,
     ExperimentConfig,
+    PDPlusConfig,
     RobustConfig,
     dump_experiment,
     to_table,
@@ -99,8 +100,10 @@ def describe(experiment: Experiment) -> str:
         )
     elif isinstance(ctrl, ComputedTorqueConfig):
         parts.append(f"computed torque Kp={list(ctrl.Kp)} Kd={list(ctrl.Kd)}")
-    else:
+    elif isinstance(ctrl, PDPlusConfig):
         parts.append(f"PD+ Kp: {_fields(ctrl.Kp)}; Kd: {_fields(ctrl.Kd)}")
+    else:
+        parts.append(_fields(ctrl))
     sim = c.simulation
     parts.append(
         f"Ts={sim.dt_control * 1e3:g} ms, RK4×{sim.substeps}, {sim.t_final:g} s, "

@@ -10,9 +10,12 @@ from robustarm.control.gains import (
     gain_bounds,
 )
 from robustarm.control.lyapunov import error_system, lyapunov_matrix
+from robustarm.control.pd_gravity import PDGravity
 from robustarm.control.pd_plus import PDPlus
 from robustarm.control.rho import AdaptiveRho, BoundRho, FixedRho, RhoLaw
 from robustarm.control.robust import RobustInverseDynamics, unit_vector_term
+from robustarm.control.sliding_mode import SlidingMode
+from robustarm.control.slotine_li import SlotineLi
 
 __all__ = [
     "AdaptiveRho",
@@ -24,9 +27,12 @@ __all__ = [
     "Gain",
     "NonlinearDerivativeGain",
     "NonlinearProportionalGain",
+    "PDGravity",
     "PDPlus",
     "RhoLaw",
     "RobustInverseDynamics",
+    "SlidingMode",
+    "SlotineLi",
     "error_system",
     "gain_bounds",
     "logged_signals",

@@ -1,0 +1,62 @@
+"""``robustarm compare``: several controllers on the same plant, trajectory and conditions.
+
+Each experiment is run once; the folder gets a run folder per experiment, one comparison table
+(``comparison.md``, also printed) and overlay plots of error, torque and ρ.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from robustarm.config import ConfigError, ExperimentConfig
+from robustarm.plots import figure
+from robustarm.reproduce import comparison_table, progress_bar
+from robustarm.runs import atomic_folder, describe, lyapunov_of, run_experiment, write_run
+
+# The sections that must agree for a comparison to be fair; only the controller may differ.
+SHARED = ("plant", "model", "trajectory", "simulation")
+
+
+def check_comparable(configs: Sequence[ExperimentConfig]) -> None:
+    """Raise ConfigError unless the experiments differ in their controller only."""
+    if len(configs) < 2:
+        raise ConfigError("compare: expected at least two experiments")
+    names = [c.name for c in configs]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"compare: experiment names must differ (got {names}); set name = ...")
+    first = configs[0]
+    for other in configs[1:]:
+        for section in SHARED:
+            if getattr(other, section) != getattr(first, section):
+                raise ConfigError(
+                    f"compare: {other.name!r} differs from {first.name!r} in [{section}]; "
+                    "compare needs the same plant, model, trajectory and simulation settings"
+                )
+
+
+def compare(configs: Sequence[ExperimentConfig], out: Path) -> str:
+    """Run the experiments and write the comparison folder; returns the Markdown table."""
+    check_comparable(configs)
+    made = []
+    for config in configs:
+        with progress_bar(config.name) as progress:
+            made.append(run_experiment(config, progress=progress))
+    runs = [(experiment.config.name, result) for experiment, result in made]
+    table = comparison_table(runs)
+    with atomic_folder(out) as folder:
+        notes = " | ".join(f"{e.config.name}: {describe(e)}" for e, _ in made)
+        Q = next((lyapunov_of(e) for e, _ in made if lyapunov_of(e) is not None), None)
+        for kind in ("error", "torque", "rho"):
+            if kind == "rho" and not any("rho" in r.signals for _, r in runs):
+                continue
+            title = f"{kind}: " + " vs ".join(name for name, _ in runs)
+            figure(kind, runs, title=title, notes=notes, Q=Q).savefig(
+                folder / f"{kind}.png", dpi=110
+            )
+        for experiment, result in made:
+            run_folder = folder / experiment.config.name
+            run_folder.mkdir()
+            write_run(run_folder, experiment, result)
+        (folder / "comparison.md").write_text(table + "\n", encoding="utf-8")
+    return table

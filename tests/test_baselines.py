@@ -1,0 +1,92 @@
+"""The baselines researchers compare against, and `robustarm compare`."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+
+from robustarm import Hold, Plant, TwoLinkArm, TwoLinkParams, load_experiment, simulate
+from robustarm.control.pd_gravity import PDGravity
+from robustarm.control.sliding_mode import SlidingMode
+from robustarm.control.slotine_li import split_regressor
+from robustarm.experiments import bundled_experiments
+from robustarm.runs import run_experiment
+
+
+def test_split_regressor_gives_b_a_plus_c_v_plus_g(rng) -> None:
+    arm = TwoLinkArm(TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01))
+    for _ in range(20):
+        q, dq, v, a = rng.normal(size=(4, 2))
+        Y = split_regressor(arm.regressor, q, dq, v, a)
+        expected = arm.mass_matrix(q) @ a + arm.coriolis(q, dq) @ v + arm.gravity(q)
+        np.testing.assert_allclose(Y @ arm.parameter_vector(), expected, rtol=1e-12, atol=1e-9)
+
+
+def test_pd_with_exact_gravity_compensation_settles_on_a_set_point() -> None:
+    arm = TwoLinkArm()
+    r = simulate(
+        Plant(arm), PDGravity(arm, [2000, 1000], [600, 250]), Hold((0.5, 1.0)), t_final=8.0
+    )
+    assert np.abs(r.e[-1]).max() < 1e-3 and np.abs(r.dq[-1]).max() < 1e-2
+
+
+def test_sliding_mode_reaches_its_boundary_layer() -> None:
+    plant, wrong = Plant(TwoLinkArm()), TwoLinkArm().replace(a1=0.5, a2=0.7)
+    c = SlidingMode(wrong, [5.0, 5.0], [500, 200], [300.0, 100.0], [0.2, 0.2])
+    config = load_experiment(bundled_experiments()["seed_ct_uncertain"], ("simulation.t_final=4",))
+    r = simulate(plant, c, _seed_reference(config), t_final=4.0)
+    late = r.t > 2.0
+    assert np.abs(r.signals["s"][late]).max() < 0.2  # within φ: the layer is reached
+    assert np.abs(r.signals["s"][0]).max() > 1.0
+
+
+def _seed_reference(config):
+    from robustarm.build import build
+
+    return build(config).trajectory
+
+
+def test_slotine_li_beats_computed_torque_on_the_wrong_model() -> None:
+    late = {}
+    for name in ("seed_ct_uncertain", "seed_slotine_li"):
+        _, result = run_experiment(load_experiment(bundled_experiments()[name]))
+        late[name] = result.metrics()["late_max_error"]
+    assert np.all(late["seed_slotine_li"] < late["seed_ct_uncertain"])
+
+
+def _robustarm(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "robustarm", *args], capture_output=True, text=True, timeout=600
+    )
+
+
+def test_compare_writes_one_table_and_overlays(tmp_path) -> None:
+    out = _robustarm(
+        "compare",
+        "seed_ct_uncertain",
+        "seed_adaptive_k1000_eps007",
+        "seed_pd_gravity",
+        "--out",
+        str(tmp_path / "cmp"),
+        "--set",
+        "simulation.t_final=1.0",
+    )
+    assert out.returncode == 0, out.stderr
+    folder = tmp_path / "cmp"
+    table = (folder / "comparison.md").read_text()
+    for name in ("seed_ct_uncertain", "seed_adaptive_k1000_eps007", "seed_pd_gravity"):
+        assert f"| {name} |" in table
+        assert (folder / name / "metrics.json").is_file()
+    assert "ρ final" in table and "effort" in table
+    for plot in ("error.png", "torque.png", "rho.png"):
+        assert (folder / plot).is_file()
+
+
+def test_compare_refuses_different_plants(tmp_path) -> None:
+    out = _robustarm(
+        "compare", "seed_ct_uncertain", "seed_ct_big_gains", "--out", str(tmp_path / "cmp")
+    )
+    assert out.returncode == 2 and "differs" in out.stderr and "[model]" in out.stderr
+    assert not (tmp_path / "cmp").exists()
