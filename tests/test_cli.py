@@ -176,3 +176,22 @@ def test_missing_or_malformed_urdf_exits_2_naming_the_file(tmp_path) -> None:
     out = robustarm("run", str(experiment), "--out", str(tmp_path / "run"))
     assert out.returncode == 2 and "arm.urdf" in out.stderr and "Traceback" not in out.stderr
     assert not (tmp_path / "run").exists()
+
+
+def test_out_may_not_be_the_current_folder(tmp_path) -> None:
+    (tmp_path / "keep.txt").write_text("mine")
+    out = robustarm(
+        "run", "seed_ct_uncertain", "--out", ".", "--set", "simulation.t_final=0.01", cwd=tmp_path
+    )
+    assert out.returncode == 2 and "current folder" in out.stderr
+    assert (tmp_path / "keep.txt").read_text() == "mine"
+
+
+def test_reproduce_refuses_a_foreign_output_folder(tmp_path) -> None:
+    site = tmp_path / "site"
+    site.mkdir()
+    (site / "index.html").write_text("my page")
+    out = robustarm("reproduce", "fig3_2", "--out", str(site))
+    assert out.returncode == 2 and "not written by robustarm" in out.stderr
+    assert (site / "index.html").read_text() == "my page"
+    assert sorted(p.name for p in site.iterdir()) == ["index.html"]

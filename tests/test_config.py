@@ -161,3 +161,74 @@ def test_pd_plus_defaults_are_the_seeds_gains(tmp_path) -> None:
         build(load_experiment(_write(tmp_path, text), ("model.payload=-1",)))
     with pytest.raises(ConfigError, match=r"plant\.payload"):
         build(load_experiment(_write(tmp_path, text), ("plant.params.m_p=1",)))
+
+
+@pytest.mark.parametrize(
+    ("override", "words"),
+    [
+        ('name="../evil"', ["name", "'../evil'", "plain name"]),
+        ('name="/tmp/abs"', ["name", "plain name"]),
+        ("analysis.grid_points=0", ["analysis.grid_points", ">= 1"]),
+        ("analysis.error_range=-1", ["analysis.error_range", "positive"]),
+        ('trajectory.start=["(-1)**0.5", 1]', ["trajectory.start[0]", "real number"]),
+    ],
+)
+def test_names_ranges_and_complex_numbers_are_rejected(tmp_path, override, words) -> None:
+    with pytest.raises(ConfigError) as info:
+        load_experiment(_write(tmp_path, GOOD), (override,))
+    for word in words:
+        assert word in str(info.value), str(info.value)
+
+
+def test_a_file_that_is_not_utf8(tmp_path) -> None:
+    path = tmp_path / "binary.toml"
+    path.write_bytes(b"\xff\xfe\x00name")
+    with pytest.raises(ConfigError, match="not UTF-8"):
+        load_experiment(path)
+
+
+CHAIN = """
+name = "chain"
+[plant.chain]
+gravity = [0.0, -9.81, 0.0]
+tip_xyz = [1.0, 0.0, 0.0]
+[[plant.chain.joints]]
+name = "shoulder"
+[[plant.chain.joints.bodies]]
+mass = 50.0
+com = [0.5, 0.0, 0.0]
+inertia = [5.0, 5.0, 10.0]
+[[plant.chain.joints]]
+name = "elbow"
+xyz = [1.0, 0.0, 0.0]
+[[plant.chain.joints.bodies]]
+mass = 50.0
+com = [0.5, 0.0, 0.0]
+inertia = [5.0, 5.0, 10.0]
+[trajectory]
+type = "hold"
+position = [0.1, 0.2]
+[controller]
+type = "computed_torque"
+Kp = [49, 68]
+Kd = [15, 28]
+[simulation]
+t_final = 0.1
+"""
+
+
+def test_a_programmatic_chain_in_a_file_is_the_seeds_two_link(tmp_path, rng) -> None:
+    from robustarm.models import TwoLinkArm
+
+    experiment = build(load_experiment(_write(tmp_path, CHAIN), ("plant.payload=0.5",)))
+    arm = TwoLinkArm().with_payload(0.5)
+    q = rng.uniform(-np.pi, np.pi, (10, 2))
+    dq = rng.normal(size=(10, 2))
+    np.testing.assert_allclose(experiment.plant.model.mass_matrix(q), arm.mass_matrix(q), atol=1e-9)
+    np.testing.assert_allclose(experiment.plant.model.gravity(q), arm.gravity(q), atol=1e-9)
+    np.testing.assert_allclose(
+        experiment.plant.model.coriolis(q, dq), arm.coriolis(q, dq), atol=1e-9
+    )
+    bad = CHAIN.replace('kind = "revolute"', "").replace('name = "elbow"', 'name = "shoulder"')
+    with pytest.raises(ConfigError, match="unique"):
+        build(load_experiment(_write(tmp_path, bad)))

@@ -36,6 +36,8 @@ def test_arithmetic(text: str, value: float) -> None:
         "sqrt(2, 3)",
         "'a' * 3",
         "1 if 1 else 2",
+        "(-1)**0.5",
+        "True",
     ],
 )
 def test_everything_else_is_rejected(text: str) -> None:

@@ -11,7 +11,15 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from robustarm.config import ConfigError, ExperimentConfig, FrictionConfig, TreeChangeConfig
+import numpy as np
+
+from robustarm.config import (
+    ChainConfig,
+    ConfigError,
+    ExperimentConfig,
+    FrictionConfig,
+    TreeChangeConfig,
+)
 from robustarm.models.base import Model
 from robustarm.models.friction import Friction
 from robustarm.models.robots import builtin_robots, load_robot
@@ -25,6 +33,34 @@ def _friction(config: FrictionConfig, path: str) -> Friction:
         return Friction(viscous=config.viscous, coulomb=config.coulomb)
     except ValueError as exc:
         raise ConfigError(f"{path}: {exc}") from None
+
+
+def _chain(config: ChainConfig) -> Model:
+    """A programmatic chain from its config, as a Pinocchio tree."""
+    from robustarm.models.bodies import Placement, RigidBody
+    from robustarm.models.chain import Chain, ChainJoint
+    from robustarm.models.pinocchio_build import from_chain
+
+    def inertia(values: Any) -> Any:
+        matrix = np.asarray(values, dtype=float)
+        return tuple(map(tuple, np.diag(matrix) if matrix.ndim == 1 else matrix))
+
+    try:
+        joints = tuple(
+            ChainJoint(
+                name=j.name,
+                kind=j.kind,
+                axis=j.axis,
+                placement=Placement(j.xyz, j.rpy),
+                bodies=tuple(RigidBody(b.mass, b.com, inertia(b.inertia)) for b in j.bodies),
+                rotor_inertia=j.rotor_inertia,
+                gear_ratio=j.gear_ratio,
+            )
+            for j in config.joints
+        )
+        return from_chain(Chain(joints, config.gravity, Placement(config.tip_xyz)))
+    except ValueError as exc:
+        raise ConfigError(f"plant.chain: {exc}") from None
 
 
 def _load(robot: str, urdf: str | None, locked: tuple[str, ...], tip: str, path: str) -> Model:
@@ -122,7 +158,10 @@ def _with_payload(model: Model, mass: float, path: str) -> Model:
 def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
     """The plant's true model and the controller's (possibly wrong) model."""
     p, m = config.plant, config.model
-    plant = _load(p.robot, p.urdf, p.locked_joints, p.tip_frame, "plant")
+    if p.chain is not None:
+        plant = _chain(p.chain)
+    else:
+        plant = _load(p.robot, p.urdf, p.locked_joints, p.tip_frame, "plant")
     plant = _with_params(plant, p.params, "plant.params", p.robot)
     if m.robot is None or m.robot == p.robot:
         model = plant  # the plant's parameters, then the model's differences

@@ -9,24 +9,38 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from robustarm.build import build
 from robustarm.config import ConfigError, ExperimentConfig
 from robustarm.plots import figure
 from robustarm.reproduce import comparison_table, progress_bar
-from robustarm.runs import atomic_folder, describe, lyapunov_of, run_experiment, write_run
+from robustarm.runs import (
+    atomic_folder,
+    check_replaceable,
+    describe,
+    lyapunov_of,
+    resolved_config,
+    run_experiment,
+    write_run,
+)
 
 # The sections that must agree for a comparison to be fair; only the controller may differ.
 SHARED = ("plant", "model", "trajectory", "simulation")
 
 
 def check_comparable(configs: Sequence[ExperimentConfig]) -> None:
-    """Raise ConfigError unless the experiments differ in their controller only."""
+    """Raise ConfigError unless the experiments differ in their controller only.
+
+    The configs are compared resolved (every plant parameter written out, as in a run folder's
+    config.toml), so a run folder's own file compares equal to the experiment it came from.
+    """
     if len(configs) < 2:
         raise ConfigError("compare: expected at least two experiments")
     names = [c.name for c in configs]
     if len(set(names)) != len(names):
         raise ConfigError(f"compare: experiment names must differ (got {names}); set name = ...")
-    first = configs[0]
-    for other in configs[1:]:
+    resolved = [resolved_config(build(c)) for c in configs]
+    first = resolved[0]
+    for other in resolved[1:]:
         for section in SHARED:
             if getattr(other, section) != getattr(first, section):
                 raise ConfigError(
@@ -37,6 +51,7 @@ def check_comparable(configs: Sequence[ExperimentConfig]) -> None:
 
 def compare(configs: Sequence[ExperimentConfig], out: Path) -> str:
     """Run the experiments and write the comparison folder; returns the Markdown table."""
+    check_replaceable(out)
     check_comparable(configs)
     made = []
     for config in configs:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 import types
 import typing
@@ -39,10 +40,48 @@ class FrictionConfig:
 
 
 @dataclass(frozen=True)
+class BodyConfig:
+    """A rigid body fixed in a joint's frame: mass [kg], centre of mass [m], inertia about the
+    centre of mass [kg·m²] (3 values for a diagonal tensor, or a 3×3 matrix)."""
+
+    mass: float
+    com: tuple[float, ...] = (0.0, 0.0, 0.0)
+    inertia: tuple[float, ...] | tuple[tuple[float, ...], ...] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class ChainJointConfig:
+    """One joint of a programmatic chain: its frame at q = 0 in the parent's (xyz [m], URDF
+    roll-pitch-yaw [rad]), axis, bodies, and its motor (rotor inertia [kg·m²], gear ratio)."""
+
+    name: str
+    kind: Literal["revolute", "prismatic"] = "revolute"
+    axis: tuple[float, ...] = (0.0, 0.0, 1.0)
+    xyz: tuple[float, ...] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, ...] = (0.0, 0.0, 0.0)
+    bodies: tuple[BodyConfig, ...] = ()
+    rotor_inertia: float = 0.0
+    gear_ratio: float = 0.0
+
+
+@dataclass(frozen=True)
+class ChainConfig:
+    """A serial chain built joint by joint (``[[plant.chain.joints]]``), computed by Pinocchio.
+
+    gravity : g_0 [m/s²]; tip_xyz : the tip frame in the last joint's frame [m] (payloads).
+    """
+
+    joints: tuple[ChainJointConfig, ...]
+    gravity: tuple[float, ...] = (0.0, 0.0, -9.81)
+    tip_xyz: tuple[float, ...] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
 class PlantConfig:
     """The true arm.
 
-    robot : a built-in robot (``robustarm robots`` lists them); ignored when ``urdf`` is set.
+    robot : a built-in robot (``robustarm robots`` lists them); ignored when ``urdf`` or
+    ``chain`` is set. chain : a programmatic chain (``[[plant.chain.joints]]``).
     urdf : a URDF file (relative paths are relative to the experiment file), with
     ``locked_joints`` held at zero and ``tip_frame`` carrying the payload.
     params : overrides of a closed-form robot's parameters (defaults: the seed's values).
@@ -51,6 +90,7 @@ class PlantConfig:
 
     robot: str = "two_link"
     urdf: str | None = None
+    chain: ChainConfig | None = None
     locked_joints: tuple[str, ...] = ()
     tip_frame: str = ""
     params: dict[str, float] = field(default_factory=dict)
@@ -354,10 +394,10 @@ def _value(annotation: Any, value: Any, path: str) -> Any:
     origin = typing.get_origin(annotation)
     if origin in (Union, types.UnionType):
         options = [a for a in typing.get_args(annotation) if a is not type(None)]
-        if all(dataclasses.is_dataclass(a) for a in options):
-            return _tagged(options, value, path)
         if len(options) == 1:
             return _value(options[0], value, path)
+        if all(dataclasses.is_dataclass(a) for a in options):
+            return _tagged(options, value, path)
         errors = []
         for option in options:
             try:
@@ -462,6 +502,30 @@ def apply_override(table: dict[str, Any], assignment: str) -> None:
     node[last] = value
 
 
+# Names become folder names (run folders inside --out), so they are plain file names.
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,99}")
+
+
+def check_name(key: str, name: str) -> None:
+    """Raise ConfigError unless ``name`` is a plain file name (no path separators, no '..')."""
+    if not NAME_PATTERN.fullmatch(name) or ".." in name:
+        raise ConfigError(
+            f"{key} = {name!r}: expected a plain name of letters, digits, '_', '-' and '.' "
+            "(it names a folder), starting with a letter or digit"
+        )
+
+
+def check_experiment(config: ExperimentConfig) -> None:
+    """The checks that span fields of an experiment (types are checked while parsing)."""
+    check_name("name", config.name)
+    a = config.analysis
+    if a.grid_points < 1:
+        raise ConfigError(f"analysis.grid_points = {a.grid_points}: expected an integer >= 1")
+    for key in ("error_range", "error_rate_range", "velocity_range"):
+        if not getattr(a, key) > 0:
+            raise ConfigError(f"analysis.{key} = {getattr(a, key)!r}: expected a positive range")
+
+
 def load_table(path: str | Path) -> dict[str, Any]:
     """The raw TOML table of an experiment file, with a clear error if unreadable."""
     path = Path(path)
@@ -469,6 +533,8 @@ def load_table(path: str | Path) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read the experiment file ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not UTF-8 text (expected a TOML experiment file)") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -481,6 +547,7 @@ def load_experiment(path: str | Path, overrides: tuple[str, ...] = ()) -> Experi
     for assignment in overrides:
         apply_override(table, assignment)
     config = parse_section(ExperimentConfig, table)
+    check_experiment(config)
     urdf = config.plant.urdf
     if urdf is not None and not Path(urdf).is_absolute():
         # A URDF named in a file is relative to that file, as an include would be.

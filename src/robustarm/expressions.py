@@ -47,8 +47,10 @@ def parse_number(text: str) -> float:
         raise ExpressionError(f"{text!r} is not an arithmetic expression") from exc
     try:
         value = _evaluate(tree.body)
-    except (ArithmeticError, ValueError) as exc:
+    except (ArithmeticError, ValueError, TypeError) as exc:
         raise ExpressionError(f"{text!r} cannot be evaluated: {exc}") from exc
+    if not isinstance(value, float):  # e.g. (-1)**0.5 is complex in Python
+        raise ExpressionError(f"{text!r} is not a real number")
     if not math.isfinite(value):
         raise ExpressionError(f"{text!r} is not finite")
     return value

@@ -16,6 +16,8 @@ import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+from robustarm.config import ConfigError
+
 # SVG is left out on purpose: it can carry scripts and external references.
 MEDIA_TYPES = {
     ".png": "image/png",
@@ -98,7 +100,13 @@ def details(summary: object, content: object) -> Markup:
 
 
 def data_uri(path: Path) -> str:
-    """The file as a ``data:`` URI (base64); its type from the suffix."""
+    """The file as a ``data:`` URI (base64); its type from the suffix.
+
+    A symbolic link is refused: a report of a folder someone sent must not embed files from
+    elsewhere on this machine.
+    """
+    if path.is_symlink():
+        raise ConfigError(f"{path}: is a symbolic link; reports embed only the folder's own files")
     media = MEDIA_TYPES[path.suffix.lower()]
     return f"data:{media};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"
 

@@ -17,7 +17,14 @@ from robustarm.metrics import SETTLING_TOLERANCE
 from robustarm.plots import figure
 from robustarm.report import write_index, write_report
 from robustarm.result import Result
-from robustarm.runs import atomic_folder, describe, lyapunov_of, run_experiment, write_run
+from robustarm.runs import (
+    atomic_folder,
+    describe,
+    lyapunov_of,
+    prepare_output_root,
+    run_experiment,
+    write_run,
+)
 
 
 @contextlib.contextmanager
@@ -44,6 +51,7 @@ def _simulate_once(
 
 def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
     """Make the named figures under ``out``; each experiment is simulated once and shared."""
+    prepare_output_root(out)  # refuses a foreign folder before anything is simulated
     runs: dict[str, tuple[Experiment, Result]] = {}
     rows = []
     for name in tqdm(names, desc="figures", unit="figure", disable=None):

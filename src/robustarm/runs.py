@@ -37,8 +37,18 @@ from robustarm.simulate import simulate
 MARKER = ".robustarm-output"
 
 
+def prepare_output_root(out: Path) -> None:
+    """Make ``out`` (a folder robustarm fills with several outputs) or refuse a foreign one."""
+    check_replaceable(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / MARKER).write_text("written by robustarm\n", encoding="utf-8")
+
+
 def check_replaceable(target: Path) -> None:
     """Raise ConfigError unless ``target`` is absent, empty, or an earlier robustarm output."""
+    resolved = Path(target).resolve()
+    if resolved == Path.cwd() or resolved in Path.cwd().parents:
+        raise ConfigError(f"--out {target}: is the current folder or one above it; name a new one")
     if not target.exists():
         return
     if not target.is_dir():
@@ -53,8 +63,8 @@ def check_replaceable(target: Path) -> None:
 @contextlib.contextmanager
 def atomic_folder(target: Path) -> Iterator[Path]:
     """Yield a fresh temporary folder that replaces ``target`` once the block succeeds."""
-    target = Path(target)
-    check_replaceable(target)
+    check_replaceable(Path(target))
+    target = Path(target).resolve()
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
     try:

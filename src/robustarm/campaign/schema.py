@@ -78,7 +78,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from robustarm.campaign.distributions import Distribution
-from robustarm.config import ConfigError, parse_section
+from robustarm.config import ConfigError, check_name, parse_section
 
 Override = tuple[str, Any]  # (dotted key, TOML value)
 Axis = tuple[str, tuple[Any, ...]]  # (dotted key, the values swept)
@@ -217,6 +217,7 @@ def _axes(value: Any, path: str, *, variants: bool) -> tuple[tuple[Axis, ...], A
 
 
 def _variant(name: str, table: Any, path: str) -> Variant:
+    check_name(path, name)  # it names files (heatmap_NAME.png) and table rows
     if not isinstance(table, dict):
         raise ConfigError(f"{path} = {table!r}: expected a table (base, set, replace, grid)")
     _check_keys(table, _VARIANT_KEYS, path, f"{path}.")
