@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from robustarm import __version__
+from robustarm.bench_cli import add_bench_command
 from robustarm.campaign.cli import add_campaign_commands, cmd_campaign
 from robustarm.config import ConfigError, load_experiment
 from robustarm.experiments import FIGURES, bundled_experiments, resolve_experiment
@@ -123,6 +124,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     add_campaign_commands(sub)
     add_view_commands(sub)
+    add_bench_command(sub)
     return parser
 
 
@@ -132,9 +134,10 @@ def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from robustarm.reproduce import progress_bar
-    from robustarm.runs import atomic_folder, run_experiment, write_run
+    from robustarm.runs import atomic_folder, check_replaceable, run_experiment, write_run
 
     config = _load(args)
+    check_replaceable(args.out)  # before minutes of simulation, not after
     with progress_bar(config.name) as progress:
         experiment, result = run_experiment(config, progress=progress)
     with atomic_folder(args.out) as folder:
@@ -219,6 +222,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "compare": _cmd_compare,
         "campaign": cmd_campaign,
         **VIEW_COMMANDS,
+        "bench": lambda a: a.handler(a),
     }
     try:
         return commands[args.command](args)

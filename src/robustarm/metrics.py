@@ -78,3 +78,44 @@ def to_json(metrics: dict[str, Any]) -> dict[str, Any]:
         # JSON has no NaN: a quantity that does not exist (never settled) is null.
         out[key] = None if isinstance(value, float) and np.isnan(value) else value
     return out
+
+
+# -- metrics while the run goes ----------------------------------------------------------------
+# A batch keeps, per run, an accumulator (RUNNING_ROWS, n) that the compiled loop updates at
+# every sample (running sums and maxima, the last sample outside the settling band), so no
+# full-rate series is stored; finish_running_metrics turns it into the metrics above.
+ACC_SUM_SQ, ACC_MAX, ACC_LATE_SUM_SQ, ACC_LATE_MAX, ACC_FINAL = 0, 1, 2, 3, 4
+ACC_MAX_TAU, ACC_TV, ACC_EFFORT, ACC_LATE_COUNT, ACC_LAST_OUT = 5, 6, 7, 8, 9
+RUNNING_ROWS = 10  # rows; the scalars (effort, late count, last index outside) sit in column 0
+
+
+def finish_running_metrics(
+    acc: Array, samples: Array, dt_control: float, *, complete: Array
+) -> dict[str, Array]:
+    """The metrics of :func:`tracking_metrics` from running accumulators.
+
+    acc : (..., RUNNING_ROWS, n); samples : (...) samples each run made; complete : (...) bool,
+    False for a run that stopped early (diverged). The late window is the last part of the
+    *planned* run, so for an incomplete run the late metrics are NaN (:func:`tracking_metrics`
+    on its stored samples would take the last part of what was run instead).
+    """
+    acc = np.asarray(acc, dtype=float)
+    T = np.asarray(samples, dtype=float)[..., None]
+    late_count = acc[..., ACC_LATE_COUNT, :1]
+    nan_if_incomplete = np.where(np.asarray(complete)[..., None], 1.0, np.nan)
+    last_out = acc[..., ACC_LAST_OUT, 0]
+    samples_i = np.asarray(samples)
+    settled = np.minimum(last_out + 1, samples_i - 1) * dt_control
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return {
+            "rms_error": np.sqrt(acc[..., ACC_SUM_SQ, :] / T),
+            "max_error": acc[..., ACC_MAX, :].copy(),
+            "late_rms_error": np.sqrt(acc[..., ACC_LATE_SUM_SQ, :] / late_count)
+            * nan_if_incomplete,
+            "late_max_error": acc[..., ACC_LATE_MAX, :] * nan_if_incomplete,
+            "final_error": acc[..., ACC_FINAL, :].copy(),
+            "max_torque": acc[..., ACC_MAX_TAU, :].copy(),
+            "torque_total_variation": acc[..., ACC_TV, :].copy(),
+            "control_effort": acc[..., ACC_EFFORT, 0].copy(),
+            "settling_time": np.where(last_out == samples_i - 1, np.nan, settled),
+        }

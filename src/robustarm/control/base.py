@@ -9,6 +9,12 @@ Everything worth plotting (ρ, V, V̇, z, ...) is a field of the state, so the s
 without knowing the controller. ``plant_acceleration`` is a privileged signal: the true plant's
 q̈ at the current sample as a function of the torque applied, ``tau -> ddq``. Only controllers
 with ``needs_plant_acceleration = True`` receive it; no real controller could.
+
+Each law's arithmetic is a :func:`~robustarm.fast.ops.kernel` (a plain function of arrays that
+writes its outputs into arrays) which the law's object calls and the compiled loop compiles, so
+there is one implementation of every law. Where a kernel needs the model or the plant it calls a
+:func:`~robustarm.fast.ops.boundary` below: here they call the objects, and the compiled engine
+substitutes versions over packed parameters.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from robustarm.fast.ops import add_into, boundary, kernel, matvec_add_into, matvec_into, sub_into
 from robustarm.models.base import Array, Model, bias_forces
 from robustarm.trajectories import Reference
 
@@ -69,16 +76,90 @@ def as_gain_matrix(name: str, gain: Array, n: int | None = None) -> Array:
     return K
 
 
+@kernel
+def tracking_error_into(q: Array, dq: Array, q_d: Array, dq_d: Array, e: Array, de: Array) -> None:
+    """e = q̃ = q_d − q and de = q̃̇ = q̇_d − q̇ (§3.1, eq. 3.9), each (n,)."""
+    sub_into(q_d, q, e)
+    sub_into(dq_d, dq, de)
+
+
+@kernel
+def outer_loop_into(Kp: Array, Kd: Array, ddq_d: Array, e: Array, de: Array, y: Array) -> None:
+    """y = q̈_d + K_D q̃̇ + K_P q̃ (eq. 3.8, 3.20 without w) : (n,)."""
+    matvec_into(Kd, de, y)
+    add_into(ddq_d, y, y)
+    matvec_add_into(Kp, e, y)
+
+
 def tracking_error(q: Array, dq: Array, ref: Reference) -> tuple[Array, Array]:
     """q̃ = q_d − q and its rate (§3.1, eq. 3.9)."""
-    return ref.q - q, ref.dq - dq
+    shape = np.broadcast_shapes(np.shape(q), np.shape(ref.q))
+    e, de = np.empty(shape), np.empty(shape)
+    tracking_error_into(q, dq, ref.q, ref.dq, e, de)
+    return e, de
 
 
 def outer_loop(Kp: Array, Kd: Array, ref: Reference, e: Array, de: Array) -> Array:
     """y = q̈_d + K_D q̃̇ + K_P q̃ (eq. 3.8, 3.20 without w) : (n,)."""
-    return ref.ddq + Kd @ de + Kp @ e
+    y = np.empty(np.broadcast_shapes(np.shape(e), np.shape(ref.ddq)))
+    outer_loop_into(Kp, Kd, ref.ddq, e, de, y)
+    return y
 
 
 def inverse_dynamics_torque(model: Model, q: Array, dq: Array, y: Array) -> Array:
-    """u = B̂(q) y + n̂(q, q̇) on the controller's own model (eq. 3.5, 3.11) : (n,)."""
+    """u = B̂(q) y + n̂(q, q̇) on the controller's own model (eq. 3.5, 3.11) : (n,).
+
+    A model with an ``inverse_dynamics(q, dq, ddq)`` method of its own (a Pinocchio tree: one
+    recursive Newton–Euler pass) computes the same quantity by it.
+    """
+    own = getattr(model, "inverse_dynamics", None)
+    if own is not None:
+        return np.asarray(own(q, dq, y), dtype=float)
     return model.mass_matrix(q) @ y + bias_forces(model, q, dq)
+
+
+# -- boundaries: where a law's kernel reaches its model or the plant -------------------------
+
+
+@boundary
+def inverse_dynamics_into(
+    model: Model, q: Array, dq: Array, y: Array, out: Array, work: Any
+) -> None:
+    """out = B̂(q) y + n̂(q, q̇) of the controller's model (``work``: compiled-loop scratch)."""
+    out[:] = inverse_dynamics_torque(model, q, dq, y)
+
+
+@boundary
+def mass_and_bias_into(model: Model, q: Array, dq: Array, B: Array, nb: Array, work: Any) -> None:
+    """B̂(q) (n, n) and n̂(q, q̇) = Ĉ q̇ + F̂(q̇) + ĝ (n,) of the controller's model (eq. 3.4)."""
+    own = getattr(model, "mass_matrix_and_bias", None)
+    if own is not None:
+        B[:], nb[:] = own(q, dq)
+    else:
+        B[:] = model.mass_matrix(q)
+        nb[:] = bias_forces(model, q, dq)
+
+
+@kernel
+def torque_into(B: Array, nb: Array, y: Array, tau: Array) -> None:
+    """τ = B y + n (eq. 3.5) with B, n evaluated once per tick."""
+    matvec_into(B, y, tau)
+    add_into(tau, nb, tau)
+
+
+@boundary
+def model_terms_into(
+    model: Model, q: Array, dq: Array, B: Array, C: Array, g: Array, work: Any
+) -> None:
+    """B(q), C(q, q̇) and g(q) of the controller's model into B, C (n, n) and g (n,)."""
+    B[:] = model.mass_matrix(q)
+    C[:] = model.coriolis(q, dq)
+    g[:] = model.gravity(q)
+
+
+@boundary
+def plant_acceleration_into(
+    plant: PlantAcceleration, q: Array, dq: Array, tau: Array, out: Array, work: Any
+) -> None:
+    """out = the true plant's q̈ at (q, q̇) under τ: the privileged signal (here the oracle)."""
+    out[:] = plant(tau)

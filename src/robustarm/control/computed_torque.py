@@ -3,18 +3,44 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from robustarm.control.base import (
     PlantAcceleration,
     as_gain_matrix,
-    inverse_dynamics_torque,
-    outer_loop,
-    tracking_error,
+    inverse_dynamics_into,
+    outer_loop_into,
+    tracking_error_into,
 )
+from robustarm.fast.ops import kernel
 from robustarm.models.base import Array, Model
 from robustarm.trajectories import Reference
+
+
+@kernel
+def computed_torque_law(
+    model: Any,
+    Kp: Array,
+    Kd: Array,
+    q: Array,
+    dq: Array,
+    q_d: Array,
+    dq_d: Array,
+    ddq_d: Array,
+    e: Array,
+    de: Array,
+    y: Array,
+    tau: Array,
+    work: Any,
+) -> None:
+    """One tick of the law: e, de (eq. 3.9), y (eq. 3.8) and tau = B̂ y + n̂ (eq. 3.11), each (n,),
+    written into the arrays of those names. Run by :class:`ComputedTorque` and the compiled loop.
+    """
+    tracking_error_into(q, dq, q_d, dq_d, e, de)
+    outer_loop_into(Kp, Kd, ddq_d, e, de, y)
+    inverse_dynamics_into(model, q, dq, y, tau, work)
 
 
 @dataclass(frozen=True)
@@ -55,6 +81,8 @@ class ComputedTorque:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, ComputedTorqueState]:
-        e, de = tracking_error(q, dq, ref)
-        y = outer_loop(self.Kp, self.Kd, ref, e, de)
-        return inverse_dynamics_torque(self.model, q, dq, y), ComputedTorqueState(y=y)
+        e, de, y, tau = np.empty((4, self.model.n))
+        computed_torque_law(
+            self.model, self.Kp, self.Kd, q, dq, ref.q, ref.dq, ref.ddq, e, de, y, tau, None
+        )
+        return tau, ComputedTorqueState(y=y)

@@ -3,16 +3,18 @@
 A gain is called as ``K(e, de) -> (n, n)`` with e = q̃ and de = q̃̇ of shape (n,). Its diagonal
 may vary with the errors; its off-diagonal part is constant and symmetric (eq. 3.54).
 ``diagonal_range(e_max, de_max)`` gives the smallest and largest diagonal entries over
-|q̃_i| ≤ e_max, |q̃̇_i| ≤ de_max, which the stability conditions of Theorem 1 need.
+|q̃_i| ≤ e_max, |q̃̇_i| ≤ de_max, which the stability conditions of Theorem 1 need. The
+diagonal entries are elementwise kernels (:mod:`robustarm.fast.ops`) the compiled loop runs too.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
+from robustarm.fast.ops import boundary, kernel
 from robustarm.models.base import Array
 
 
@@ -28,6 +30,24 @@ class Gain(Protocol):
     def __call__(self, e: Array, de: Array) -> Array: ...
 
     def diagonal_range(self, e_max: float, de_max: float) -> tuple[Array, Array]: ...
+
+
+@kernel
+def proportional_gain_entry(k: Any, c: Any, e: Any) -> Any:
+    """K_p,ii = k_i / (c_i + |q̃_i|) (eq. 3.98), elementwise."""
+    return k / (c + np.abs(e))
+
+
+@kernel
+def derivative_gain_entry(h: Any, r: Any, s: Any, e: Any, de: Any) -> Any:
+    """K_d,ii = h_i / ((r_i + |q̃_i|)(1 + s_i |q̃̇_i|)) (eq. 3.99), elementwise."""
+    return h / ((r + np.abs(e)) * (1 + s * np.abs(de)))
+
+
+@boundary
+def gain_into(gain: Gain, e: Array, de: Array, out: Array) -> None:
+    """out = K(q̃, q̃̇) : (n, n) (here by the gain object; the compiled loop uses a packed gain)."""
+    out[:] = gain(e, de)
 
 
 def _positive(name: str, values: tuple[float, ...], *, allow_zero: bool = False) -> Array:
@@ -107,7 +127,7 @@ class NonlinearProportionalGain:
         return _off_diagonal(self.off_diagonal_terms, self.n)
 
     def _diagonal(self, e: Array) -> Array:
-        return np.asarray(self.k) / (np.asarray(self.c) + np.abs(e))
+        return np.asarray(proportional_gain_entry(np.asarray(self.k), np.asarray(self.c), e))
 
     def __call__(self, e: Array, de: Array) -> Array:
         return np.diag(self._diagonal(e)) + self.off_diagonal
@@ -146,7 +166,7 @@ class NonlinearDerivativeGain:
 
     def _diagonal(self, e: Array, de: Array) -> Array:
         h, r, s = (np.asarray(x) for x in (self.h, self.r, self.s))
-        return h / ((r + np.abs(e)) * (1 + s * np.abs(de)))
+        return np.asarray(derivative_gain_entry(h, r, s, e, de))
 
     def __call__(self, e: Array, de: Array) -> Array:
         return np.diag(self._diagonal(e, de))

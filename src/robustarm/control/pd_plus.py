@@ -7,11 +7,59 @@ u_fb = K_p(q̃) q̃ + K_d(q̃, q̃̇) q̃̇  (eq. 3.53).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
-from robustarm.control.base import PlantAcceleration, tracking_error
-from robustarm.control.gains import Gain, NonlinearDerivativeGain, NonlinearProportionalGain
+import numpy as np
+
+from robustarm.control.base import (
+    PlantAcceleration,
+    model_terms_into,
+    tracking_error,
+    tracking_error_into,
+)
+from robustarm.control.gains import (
+    Gain,
+    NonlinearDerivativeGain,
+    NonlinearProportionalGain,
+    gain_into,
+)
+from robustarm.fast.ops import add_into, kernel, matvec_add_into, matvec_into
 from robustarm.models.base import Array, Model
 from robustarm.trajectories import Reference
+
+
+@kernel
+def pd_plus_law(
+    model: Any,
+    Kp_gain: Any,
+    Kd_gain: Any,
+    q: Array,
+    dq: Array,
+    q_d: Array,
+    dq_d: Array,
+    ddq_d: Array,
+    e: Array,
+    de: Array,
+    B: Array,
+    C: Array,
+    g: Array,
+    Kp: Array,
+    Kd: Array,
+    tau: Array,
+    work: Any,
+) -> None:
+    """One tick: u = B_n q̈_d + C_n q̇_d + g_n + K_p q̃ + K_d q̃̇ (eq. 3.46, 3.53) into ``tau``;
+    also fills e, de, the nominal B, C, g and the gains Kp, Kd used. Run by :class:`PDPlus` and
+    the compiled loop."""
+    tracking_error_into(q, dq, q_d, dq_d, e, de)
+    model_terms_into(model, q, dq, B, C, g, work)
+    matvec_into(B, ddq_d, tau)
+    matvec_add_into(C, dq_d, tau)
+    add_into(tau, g, tau)
+    gain_into(Kp_gain, e, de, Kp)
+    gain_into(Kd_gain, e, de, Kd)
+    matvec_add_into(Kp, e, tau)
+    matvec_add_into(Kd, de, tau)
 
 
 @dataclass(frozen=True)
@@ -58,8 +106,12 @@ class PDPlus:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, PDPlusState]:
-        e, de = tracking_error(q, dq, ref)
-        m = self.model
-        u_ff = m.mass_matrix(q) @ ref.ddq + m.coriolis(q, dq) @ ref.dq + m.gravity(q)
-        Kp, Kd = self.Kp(e, de), self.Kd(e, de)
-        return u_ff + Kp @ e + Kd @ de, PDPlusState(Kp=Kp, Kd=Kd)
+        n = self.model.n
+        e, de, g, tau = (np.empty(n) for _ in range(4))
+        B, C, Kp, Kd = (np.empty((n, n)) for _ in range(4))
+        q, dq = np.asarray(q, dtype=float), np.asarray(dq, dtype=float)
+        pd_plus_law(
+            self.model, self.Kp, self.Kd, q, dq, ref.q, ref.dq, ref.ddq, e, de, B, C, g, Kp, Kd,
+            tau, None,
+        )  # fmt: skip
+        return tau, PDPlusState(Kp=Kp, Kd=Kd)

@@ -1,13 +1,16 @@
 """How the robust term's magnitude ρ is chosen: fixed, from the bounds of eq. 3.34, or online.
 
 Each law is an object with ``initial() -> ρ(0)`` and
-``update(ρ, *, xi_norm, K_norm, Vdot, dt) -> ρ`` called once per control sample.
+``update(ρ, *, xi_norm, K_norm, Vdot, dt) -> ρ`` called once per control sample. The update
+arithmetic is a kernel (:mod:`robustarm.fast.ops`) that the compiled loop runs too.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
+
+from robustarm.fast.ops import boundary, kernel
 
 
 class RhoLaw(Protocol):
@@ -16,6 +19,28 @@ class RhoLaw(Protocol):
     def update(
         self, rho: float, *, xi_norm: float, K_norm: float, Vdot: float, dt: float
     ) -> float: ...
+
+
+@kernel
+def bound_rho(
+    alpha: float, Q_M: float, Phi: float, B_M: float, xi_norm: float, K_norm: float
+) -> float:
+    """ρ = (α Q_M + α‖K‖‖ξ‖ + B_M Φ) / (1 − α) (eq. 3.34)."""
+    return (alpha * Q_M + alpha * K_norm * xi_norm + B_M * Phi) / (1 - alpha)
+
+
+@kernel
+def adaptive_rho_step(rate: float, rho: float, Vdot: float, dt: float) -> float:
+    """ρ_k = ρ_{k−1} + K·T_s when V̇_k > 0, else ρ_{k−1} (explicit Euler of ρ̇ = K·[V̇ > 0])."""
+    return rho + rate * dt if Vdot > 0 else rho
+
+
+@boundary
+def rho_update(
+    law: Any, rho: float, xi_norm: float, K_norm: float, Vdot: float, dt: float
+) -> float:
+    """The law's next ρ (here by its object; the compiled loop dispatches on a packed law)."""
+    return float(law.update(rho, xi_norm=xi_norm, K_norm=K_norm, Vdot=Vdot, dt=dt))
 
 
 @dataclass(frozen=True)
@@ -56,8 +81,7 @@ class BoundRho:
                 raise ValueError(f"{name} = {getattr(self, name)!r}: expected a non-negative bound")
 
     def _rho(self, xi_norm: float, K_norm: float) -> float:
-        a = self.alpha
-        return (a * self.Q_M + a * K_norm * xi_norm + self.B_M * self.Phi) / (1 - a)
+        return bound_rho(self.alpha, self.Q_M, self.Phi, self.B_M, xi_norm, K_norm)
 
     def initial(self) -> float:
         return self._rho(0.0, 0.0)
@@ -87,4 +111,4 @@ class AdaptiveRho:
         return float(self.rho0)
 
     def update(self, rho: float, *, xi_norm: float, K_norm: float, Vdot: float, dt: float) -> float:
-        return rho + self.rate * dt if Vdot > 0 else rho
+        return adaptive_rho_step(self.rate, rho, Vdot, dt)

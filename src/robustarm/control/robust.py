@@ -7,19 +7,32 @@ w = ρ z/‖z‖ (eq. 3.26), or ρ z/ε inside the boundary layer ‖z‖ < ε (
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
 from robustarm.control.base import (
     PlantAcceleration,
     as_gain_matrix,
-    inverse_dynamics_torque,
-    outer_loop,
+    mass_and_bias_into,
+    outer_loop_into,
+    plant_acceleration_into,
+    torque_into,
     tracking_error,
+    tracking_error_into,
 )
 from robustarm.control.lyapunov import lyapunov_matrix
-from robustarm.control.rho import RhoLaw
+from robustarm.control.rho import RhoLaw, rho_update
+from robustarm.fast.ops import (
+    add_into,
+    dot,
+    fill_into,
+    kernel,
+    matvec_into,
+    norm,
+    scale_into,
+    sub_into,
+)
 from robustarm.models.base import Array, Model
 from robustarm.trajectories import Reference
 
@@ -27,14 +40,92 @@ VdotSource = Literal["plant_acceleration", "difference"]
 VDOT_SOURCES: tuple[VdotSource, ...] = ("plant_acceleration", "difference")
 
 
+@kernel
+def unit_vector_into(z: Array, rho: float, epsilon: float, out: Array) -> None:
+    """w of eq. 3.26 (ε = 0) or eq. 3.41 (ε > 0) into ``out`` (n,). w = 0 where z = 0."""
+    z_norm = norm(z)
+    if z_norm >= epsilon and z_norm > 0:
+        scale_into(rho / z_norm, z, out)
+    elif epsilon > 0:
+        scale_into(rho / epsilon, z, out)
+    else:
+        fill_into(0.0, out)
+
+
 def unit_vector_term(z: Array, rho: float, epsilon: float) -> Array:
     """w of eq. 3.26 (ε = 0) or eq. 3.41 (ε > 0) : (n,). w = 0 where z = 0."""
-    norm = float(np.linalg.norm(z))
-    if norm >= epsilon and norm > 0:
-        return rho * z / norm
-    if epsilon > 0:
-        return rho * z / epsilon
-    return np.zeros_like(z)
+    z = np.asarray(z, dtype=float)
+    out = np.empty(z.shape)
+    unit_vector_into(z, float(rho), float(epsilon), out)
+    return out
+
+
+@kernel
+def robust_law(
+    model: Any,
+    plant: Any,
+    rho_law: Any,
+    Q: Array,
+    Kp: Array,
+    Kd: Array,
+    K_norm: float,
+    epsilon: float,
+    vdot_from_plant: bool,
+    t: float,
+    t_prev: float,
+    rho_prev: float,
+    V_prev: float,
+    q: Array,
+    dq: Array,
+    q_d: Array,
+    dq_d: Array,
+    ddq_d: Array,
+    xi: Array,
+    Qxi: Array,
+    y_pd: Array,
+    y: Array,
+    w: Array,
+    B: Array,
+    nb: Array,
+    tau: Array,
+    ddq: Array,
+    work: Any,
+) -> tuple[float, float, float]:
+    """One tick of the robust law; returns (ρ, V, V̇) and fills ξ = [q̃; q̃̇], Qξ (z = its last n
+    entries), y_pd = q̈_d + K_D q̃̇ + K_P q̃, y = y_pd + w, w, the controller model's B̂ and n̂ at
+    this sample and the torque τ = B̂ y + n̂.
+
+    t_prev, rho_prev, V_prev : the previous sample's time (NaN at the first sample: no
+    adaptation), ρ and V. ``plant`` is the privileged q̈ source (read only when
+    ``vdot_from_plant``); ``ddq`` is scratch. Run by :class:`RobustInverseDynamics` and the
+    compiled loop.
+    """
+    n = q.shape[0]
+    e, de = xi[:n], xi[n:]
+    tracking_error_into(q, dq, q_d, dq_d, e, de)
+    matvec_into(Q, xi, Qxi)
+    V = dot(xi, Qxi)
+    z = Qxi[n:]  # z = Dᵀ Q ξ picks the last n rows
+    outer_loop_into(Kp, Kd, ddq_d, e, de, y_pd)
+    dt = t - t_prev if np.isfinite(t_prev) else 0.0
+    mass_and_bias_into(model, q, dq, B, nb, work)
+    if vdot_from_plant:
+        # V̇ of eq. 3.23 at this sample, under the torque the current ρ gives: explicit Euler
+        # of ρ̇ = K·[V̇ > 0] (using the torque held since the last sample instead would
+        # lag one period and read the unit vector's switching as V̇ > 0).
+        unit_vector_into(z, rho_prev, epsilon, w)
+        add_into(y_pd, w, y)
+        torque_into(B, nb, y, tau)
+        plant_acceleration_into(plant, q, dq, tau, ddq, work)
+        sub_into(ddq_d, ddq, ddq)  # the last n entries of ξ̇ = [q̃̇; q̈_d − q̈]
+        Vdot = 2 * (dot(de, Qxi[:n]) + dot(ddq, z))  # ξ̇ᵀQξ + ξᵀQξ̇ with Q symmetric
+    else:
+        Vdot = (V - V_prev) / dt if dt > 0 else 0.0
+    rho = rho_update(rho_law, rho_prev, norm(xi), K_norm, Vdot, dt)
+    unit_vector_into(z, rho, epsilon, w)
+    add_into(y_pd, w, y)
+    torque_into(B, nb, y, tau)
+    return rho, V, Vdot
 
 
 @dataclass(frozen=True)
@@ -116,27 +207,38 @@ class RobustInverseDynamics:
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, RobustState]:
         n = self.model.n
-        e, de, xi = self._xi(q, dq, ref)
-        Qxi = self.Q @ xi
-        V = float(xi @ Qxi)
-        z = Qxi[n:]  # z = Dᵀ Q ξ picks the last n rows
-        y_pd = outer_loop(self.Kp, self.Kd, ref, e, de)
-        dt = t - state.t if np.isfinite(state.t) else 0.0
-        if self.vdot_source == "plant_acceleration":
-            if plant_acceleration is None:
-                raise ValueError("vdot_source 'plant_acceleration' needs plant_acceleration")
-            # V̇ of eq. 3.23 at this sample, under the torque the current ρ gives: explicit Euler
-            # of ρ̇ = K·[V̇ > 0] (using the torque held since the last sample instead would
-            # lag one period and read the unit vector's switching as V̇ > 0).
-            w_now = unit_vector_term(z, state.rho, self.epsilon)
-            tau_now = inverse_dynamics_torque(self.model, q, dq, y_pd + w_now)
-            xi_dot = np.concatenate([de, ref.ddq - plant_acceleration(tau_now)])
-            Vdot = float(2 * xi_dot @ Qxi)  # ξ̇ᵀQξ + ξᵀQξ̇ with Q symmetric
-        else:
-            Vdot = (V - state.V) / dt if dt > 0 else 0.0
-        rho = self.rho_law.update(
-            state.rho, xi_norm=float(np.linalg.norm(xi)), K_norm=self.K_norm, Vdot=Vdot, dt=dt
+        if self.vdot_source == "plant_acceleration" and plant_acceleration is None:
+            raise ValueError("vdot_source 'plant_acceleration' needs plant_acceleration")
+        xi, Qxi = np.empty(2 * n), np.empty(2 * n)
+        y_pd, y, w, nb, tau, ddq = (np.empty(n) for _ in range(6))
+        rho, V, Vdot = robust_law(
+            self.model,
+            plant_acceleration,
+            self.rho_law,
+            self.Q,
+            self.Kp,
+            self.Kd,
+            self.K_norm,
+            self.epsilon,
+            self.vdot_source == "plant_acceleration",
+            float(t),
+            state.t,
+            state.rho,
+            state.V,
+            np.asarray(q, dtype=float),
+            np.asarray(dq, dtype=float),
+            ref.q,
+            ref.dq,
+            ref.ddq,
+            xi,
+            Qxi,
+            y_pd,
+            y,
+            w,
+            np.empty((n, n)),
+            nb,
+            tau,
+            ddq,
+            None,
         )
-        w = unit_vector_term(z, rho, self.epsilon)
-        tau = inverse_dynamics_torque(self.model, q, dq, y_pd + w)
-        return tau, RobustState(rho=rho, V=V, Vdot=Vdot, z=z, w=w, t=t)
+        return tau, RobustState(rho=rho, V=V, Vdot=Vdot, z=Qxi[n:], w=w, t=t)

@@ -64,6 +64,7 @@ class PinocchioModel:
     tip_frame: str = ""
     _data: Any = field(init=False, repr=False)
     _lower: tuple[Array, Array] = field(init=False, repr=False)
+    _frictionless: bool = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         tree = pin.Model(self.tree)
@@ -77,6 +78,8 @@ class PinocchioModel:
         object.__setattr__(self, "_data", tree.createData())
         # Index of B's strict lower triangle, cached: np.tril_indices costs ~10 µs a call.
         object.__setattr__(self, "_lower", np.tril_indices(tree.nv, -1))
+        friction = self.joint_friction
+        object.__setattr__(self, "_frictionless", not (friction.viscous or friction.coulomb))
 
     @property
     def n(self) -> int:
@@ -153,6 +156,54 @@ class PinocchioModel:
     def friction(self, dq: Array) -> Array:
         """F_v q̇ + F_s sgn(q̇) : (..., n) (eq. 2.48)."""
         return self.joint_friction(dq)
+
+    # -- the same quantities by Pinocchio's O(n) algorithms (the simulator's fast path) ---------
+
+    def _single(self, a: Any, b: Any, c: Any) -> bool:
+        """Whether the three arguments are one configuration each: (n,) float arrays (the
+        checks a simulator's every call pays, so the cheapest that rule out a batch)."""
+        return (
+            type(a) is type(b) is type(c) is np.ndarray
+            and a.ndim == b.ndim == c.ndim == 1
+            and a.dtype.char == b.dtype.char == c.dtype.char == "d"
+        )
+
+    def inverse_dynamics(self, q: Array, dq: Array, ddq: Array) -> Array:
+        """τ = B q̈ + C q̇ + F(q̇) + g by the recursive Newton–Euler algorithm : (..., n).
+
+        Equal to :func:`robustarm.models.base.inverse_dynamics` (armature included).
+        """
+        if self._single(q, dq, ddq):  # the simulator's case: one call, no conversions
+            tau = pin.rnea(self.tree, self._data, q, dq, ddq)  # a fresh array, not Data's
+        else:
+
+            def kernel(q_: Array, dq_: Array, ddq_: Array) -> Any:
+                return pin.rnea(self.tree, self._data, q_, dq_, ddq_)
+
+            tau = self._map(kernel, (self.n,), q, dq, ddq)
+        return tau if self._frictionless else tau + self.joint_friction(dq)
+
+    def forward_dynamics(self, q: Array, dq: Array, tau: Array) -> Array:
+        """q̈ = B⁻¹(τ − C q̇ − F(q̇) − g) by the articulated-body algorithm : (..., n).
+
+        Equal to :func:`robustarm.models.base.forward_dynamics` (armature included).
+        """
+        if not self._frictionless:
+            tau = np.asarray(tau, dtype=float) - self.joint_friction(dq)
+        if self._single(q, dq, tau):  # the simulator's case: one call, no conversions
+            return pin.aba(self.tree, self._data, q, dq, tau)  # a fresh array, not Data's
+
+        def kernel(q_: Array, dq_: Array, tau_: Array) -> Any:
+            return pin.aba(self.tree, self._data, q_, dq_, tau_)
+
+        return self._map(kernel, (self.n,), q, dq, tau)
+
+    def mass_matrix_and_bias(self, q: Array, dq: Array) -> tuple[Array, Array]:
+        """B(q) (n, n) and n(q, q̇) = C q̇ + F(q̇) + g (n,) for one configuration."""
+        q, dq = np.asarray(q, dtype=float), np.asarray(dq, dtype=float)
+        B = self.mass_matrix(q)
+        nb = pin.nle(self.tree, self._data, q, dq)
+        return B, nb if self._frictionless else nb + self.joint_friction(dq)
 
     def potential_energy(self, q: Array) -> Array:
         """U(q) : (...) [J] (eq. 2.38), zero with every centre of mass at the world origin."""

@@ -16,7 +16,8 @@ Gravity acts on the prismatic joint only: g3 = M g; U = g (m1 z1 + m2 z2 + m3 (z
 m4 (z4 + d3)), where z_i is the height of link i's centre of mass at q = 0.
 
 As in :mod:`robustarm.models.two_link`, the kernels are functions of a packed parameter array
-``theta : (..., 19)`` (order :data:`PARAMETER_NAMES`) and broadcast over batch axes. Motors are
+``theta : (..., 19)`` (order :data:`PARAMETER_NAMES`) and broadcast over batch axes; B, C
+and g are ``*_into`` kernels the compiled loop runs too (:mod:`robustarm.fast.ops`). Motors are
 not modelled (the seed gives none for the SCARA).
 """
 
@@ -24,12 +25,12 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from robustarm.models.assemble import square as _square
+from robustarm.fast.ops import components, kernel
 from robustarm.models.assemble import unpack as _unpack
-from robustarm.models.assemble import vector as _vector
 from robustarm.models.base import Array
 from robustarm.models.friction import Friction
 from robustarm.models.scara import JOINT_NAMES, JOINT_UNITS, REAL, ScaraGeometry
@@ -120,46 +121,82 @@ def params_from_geometry(geometry: ScaraGeometry = REAL, *, g: float = 9.81) -> 
     )
 
 
-def mass_matrix(theta: Array, q: Array) -> Array:
-    """B(q) : (..., 4, 4) (eq. 2.34, entries in the module docstring)."""
-    a1, a2, l1, l2, m1, m2, m3, m4, I1, I2, I3, I4, *_rest = _unpack(theta)
-    M = m3 + m4 + _rest[-2]  # the payload rides with the quill and the flange, on their axis
-    c2 = np.cos(q[..., 1])
+@kernel
+def mass_matrix_into(p: Any, q: Array, out: Array) -> None:
+    """B(q) (eq. 2.34, entries in the module docstring) into ``out[i, j]``.
+
+    p, q : component-first (``p[i]`` is parameter i of :data:`PARAMETER_NAMES`); shared by
+    :func:`mass_matrix` and the compiled loop (see :mod:`robustarm.fast.ops`).
+    """
+    a1, a2, l1, l2, m1, m2, m3, m4 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    I1, I2, I3, I4 = p[8], p[9], p[10], p[11]
+    M = m3 + m4 + p[17]  # the payload rides with the quill and the flange, on their axis
+    c2 = np.cos(q[1])
     b22 = I2 + m2 * l2**2 + M * a2**2 + I3 + I4
     b12 = b22 + (m2 * l2 + M * a2) * a1 * c2
     b11 = I1 + m1 * l1**2 + b22 + (m2 + M) * a1**2 + 2 * (m2 * l2 + M * a2) * a1 * c2
-    zero = np.zeros_like(c2)
-    return _square(
-        [
-            [b11, b12, zero, I4],
-            [b12, b22, zero, I4],
-            [zero, zero, M, zero],
-            [I4, I4, zero, I4],
-        ]
-    )
+    for i in range(4):
+        for j in range(4):
+            out[i, j] = 0.0
+    out[0, 0] = b11
+    out[0, 1] = b12
+    out[1, 0] = b12
+    out[1, 1] = b22
+    out[2, 2] = M
+    out[0, 3] = I4
+    out[1, 3] = I4
+    out[3, 0] = I4
+    out[3, 1] = I4
+    out[3, 3] = I4
+
+
+@kernel
+def coriolis_into(p: Any, q: Array, dq: Array, out: Array) -> None:
+    """C(q, q̇), Christoffel form (eq. 2.51), h = −(m2 l2 + M a2) a1 s2, into ``out[i, j]``."""
+    a1, a2, l2, m2, m3, m4, m_p = p[0], p[1], p[3], p[5], p[6], p[7], p[17]
+    h = -(m2 * l2 + (m3 + m4 + m_p) * a2) * a1 * np.sin(q[1])
+    dq1, dq2 = dq[0], dq[1]
+    for i in range(4):
+        for j in range(4):
+            out[i, j] = 0.0
+    out[0, 0] = h * dq2
+    out[0, 1] = h * (dq1 + dq2)
+    out[1, 0] = -h * dq1
+
+
+@kernel
+def gravity_into(p: Any, q: Array, out: Array) -> None:
+    """g(q): only the prismatic joint carries weight, g3 = (m3 + m4 + m_p) g, into ``out[i]``."""
+    m3, m4, g, m_p = p[6], p[7], p[16], p[17]
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = (m3 + m4 + m_p) * g
+    out[3] = 0.0
+
+
+def mass_matrix(theta: Array, q: Array) -> Array:
+    """B(q) : (..., 4, 4) (see :func:`mass_matrix_into`)."""
+    p, q_ = _unpack(theta), components(q)
+    out = np.empty((4, 4, *np.broadcast_shapes(np.shape(p[0]), q_.shape[1:])))
+    mass_matrix_into(p, q_, out)
+    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
 
 
 def coriolis(theta: Array, q: Array, dq: Array) -> Array:
-    """C(q, q̇) : (..., 4, 4), Christoffel form (eq. 2.51), h = −(m2 l2 + M a2) a1 s2."""
-    a1, a2, _l1, l2, _m1, m2, m3, m4, *_rest = _unpack(theta)
-    h = -(m2 * l2 + (m3 + m4 + _rest[-2]) * a2) * a1 * np.sin(q[..., 1])
-    dq1, dq2 = dq[..., 0], dq[..., 1]
-    zero = np.zeros(np.broadcast_shapes(np.shape(h), np.shape(dq1)))
-    return _square(
-        [
-            [h * dq2, h * (dq1 + dq2), zero, zero],
-            [-h * dq1, zero, zero, zero],
-            [zero, zero, zero, zero],
-            [zero, zero, zero, zero],
-        ]
-    )
+    """C(q, q̇) : (..., 4, 4) (see :func:`coriolis_into`)."""
+    p, q_, dq_ = _unpack(theta), components(q), components(dq)
+    shape = np.broadcast_shapes(np.shape(p[0]), q_.shape[1:], dq_.shape[1:])
+    out = np.empty((4, 4, *shape))
+    coriolis_into(p, q_, dq_, out)
+    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
 
 
 def gravity(theta: Array, q: Array) -> Array:
-    """g(q) : (..., 4): only the prismatic joint carries weight, g3 = (m3 + m4) g."""
-    *_, m3, m4, _I1, _I2, _I3, _I4, _z1, _z2, _z3, _z4, g, m_p, _z_p = _unpack(theta)
-    zero = np.zeros(np.broadcast_shapes(np.shape(g), q.shape[:-1]))
-    return _vector([zero, zero, (m3 + m4 + m_p) * g + zero, zero])
+    """g(q) : (..., 4) (see :func:`gravity_into`)."""
+    p, q_ = _unpack(theta), components(q)
+    out = np.empty((4, *np.broadcast_shapes(np.shape(p[0]), q_.shape[1:])))
+    gravity_into(p, q_, out)
+    return np.ascontiguousarray(np.moveaxis(out, 0, -1))
 
 
 def potential_energy(theta: Array, q: Array) -> Array:

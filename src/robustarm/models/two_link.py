@@ -5,16 +5,20 @@ Motors sit on the joint axes: rotor 1 on the base, rotor 2 on link 1 at distance
 
 The arithmetic lives in plain functions of a packed parameter array ``theta : (..., 16)``
 (order :data:`PARAMETER_NAMES`) so that a batch of different arms is one array and the same
-kernels can be compiled later; :class:`TwoLinkArm` wraps them.
+kernels serve the compiled loop too (:mod:`robustarm.fast`); :class:`TwoLinkArm` wraps them.
+The dynamics (B, C, g) are written once, as ``*_into`` kernels that fill an output array and
+run under NumPy (component-first arrays broadcast over batch axes) and under numba (one arm).
 """
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from robustarm.fast.ops import components, kernel
 from robustarm.models.assemble import square as _square
 from robustarm.models.assemble import unpack as _unpack
 from robustarm.models.assemble import vector as _vector
@@ -69,37 +73,73 @@ class TwoLinkParams:
         return np.array([getattr(self, name) for name in PARAMETER_NAMES])
 
 
-def mass_matrix(theta: Array, q: Array) -> Array:
-    """B(q) : (..., 2, 2) of eq. 2.69 (b11, b12 = b21, b22), plus the tip payload m_p.
+@kernel
+def mass_matrix_into(p: Any, q: Array, out: Array) -> None:
+    """B(q) of eq. 2.69 (b11, b12 = b21, b22), plus the tip payload m_p, into ``out[i, j]``.
 
-    The payload is a point mass at the end of link 2 (distance a2 from joint 2); it adds
-    m_p J_pᵀ J_p with J_p the tip's position Jacobian.
+    p : the packed parameters component-first (``p[i]`` is parameter i); q : the joint angles
+    component-first. The payload is a point mass at the end of link 2 (distance a2 from joint
+    2); it adds m_p J_pᵀ J_p with J_p the tip's position Jacobian. Shared by the NumPy wrapper
+    :func:`mass_matrix` and the compiled loop (see :mod:`robustarm.fast.ops`).
     """
-    a1, a2, l1, l2, m1, m2, I1, I2, kr1, kr2, _mm1, mm2, Im1, Im2, _g, mp = _unpack(theta)
-    c2 = np.cos(q[..., 1])
+    a1, a2, l1, l2, m1, m2, I1, I2 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    kr1, kr2, mm2, Im1, Im2, mp = p[8], p[9], p[11], p[12], p[13], p[15]
+    c2 = np.cos(q[1])
     b11 = I1 + m1 * l1**2 + kr1**2 * Im1 + I2 + m2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2)
     b11 = b11 + Im2 + mm2 * a1**2 + mp * (a1**2 + a2**2 + 2 * a1 * a2 * c2)
     b12 = I2 + m2 * (l2**2 + a1 * l2 * c2) + kr2 * Im2 + mp * (a2**2 + a1 * a2 * c2)
     b22 = I2 + m2 * l2**2 + kr2**2 * Im2 + mp * a2**2
-    return _square([[b11, b12], [b12, b22]])
+    out[0, 0] = b11
+    out[0, 1] = b12
+    out[1, 0] = b12
+    out[1, 1] = b22
+
+
+@kernel
+def coriolis_into(p: Any, q: Array, dq: Array, out: Array) -> None:
+    """C(q, q̇) from the seed's Christoffel symbols, h = −(m_l2 l2 + m_p a2) a1 s2, into ``out``."""
+    a1, a2, l2, m2, mp = p[0], p[1], p[3], p[5], p[15]
+    h = -(m2 * l2 + mp * a2) * a1 * np.sin(q[1])
+    dq1, dq2 = dq[0], dq[1]
+    out[0, 0] = h * dq2
+    out[0, 1] = h * (dq1 + dq2)
+    out[1, 0] = -h * dq1
+    out[1, 1] = 0.0
+
+
+@kernel
+def gravity_into(p: Any, q: Array, out: Array) -> None:
+    """g(q) of §2.2, plus the tip payload, into ``out[i]``."""
+    a1, a2, l1, l2, m1, m2, mm2, g, mp = p[0], p[1], p[2], p[3], p[4], p[5], p[11], p[14], p[15]
+    c1, c12 = np.cos(q[0]), np.cos(q[0] + q[1])
+    g2 = (m2 * l2 + mp * a2) * g * c12
+    out[0] = (m1 * l1 + mm2 * a1 + m2 * a1 + mp * a1) * g * c1 + g2
+    out[1] = g2
+
+
+def mass_matrix(theta: Array, q: Array) -> Array:
+    """B(q) : (..., 2, 2) of eq. 2.69 (see :func:`mass_matrix_into`)."""
+    p, q_ = _unpack(theta), components(q)
+    out = np.empty((2, 2, *np.broadcast_shapes(np.shape(p[0]), q_.shape[1:])))
+    mass_matrix_into(p, q_, out)
+    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
 
 
 def coriolis(theta: Array, q: Array, dq: Array) -> Array:
-    """C(q, q̇) : (..., 2, 2) from the seed's Christoffel symbols, h = −(m_l2 l2 + m_p a2) a1 s2."""
-    a1, a2, _l1, l2, _m1, m2, *_rest = _unpack(theta)
-    mp = _rest[-1]
-    h = -(m2 * l2 + mp * a2) * a1 * np.sin(q[..., 1])
-    dq1, dq2 = dq[..., 0], dq[..., 1]
-    return _square([[h * dq2, h * (dq1 + dq2)], [-h * dq1, 0.0]])
+    """C(q, q̇) : (..., 2, 2) (see :func:`coriolis_into`)."""
+    p, q_, dq_ = _unpack(theta), components(q), components(dq)
+    shape = np.broadcast_shapes(np.shape(p[0]), q_.shape[1:], dq_.shape[1:])
+    out = np.empty((2, 2, *shape))
+    coriolis_into(p, q_, dq_, out)
+    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
 
 
 def gravity(theta: Array, q: Array) -> Array:
-    """g(q) : (..., 2) of §2.2, plus the tip payload."""
-    a1, a2, l1, l2, m1, m2, _I1, _I2, _kr1, _kr2, _mm1, mm2, _Im1, _Im2, g, mp = _unpack(theta)
-    c1, c12 = np.cos(q[..., 0]), np.cos(q[..., 0] + q[..., 1])
-    g2 = (m2 * l2 + mp * a2) * g * c12
-    g1 = (m1 * l1 + mm2 * a1 + m2 * a1 + mp * a1) * g * c1 + g2
-    return _vector([g1, g2])
+    """g(q) : (..., 2) (see :func:`gravity_into`)."""
+    p, q_ = _unpack(theta), components(q)
+    out = np.empty((2, *np.broadcast_shapes(np.shape(p[0]), q_.shape[1:])))
+    gravity_into(p, q_, out)
+    return np.ascontiguousarray(np.moveaxis(out, 0, -1))
 
 
 def potential_energy(theta: Array, q: Array) -> Array:

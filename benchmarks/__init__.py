@@ -1,0 +1,1 @@
+"""robustarm's benchmark suite (see run.py)."""

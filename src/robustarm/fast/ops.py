@@ -1,0 +1,169 @@
+"""Markers for the arithmetic that both engines run, and the small array primitives it uses.
+
+robustarm keeps one implementation of each model and each control law. Their arithmetic lives in
+plain Python functions marked :func:`kernel`: NumPy runs them as they are (the readable objects
+call them) and :mod:`robustarm.fast.compiled` compiles *the same functions* with numba for the
+compiled loop. A kernel's body therefore sticks to what both can run: scalar arithmetic,
+``np.cos``/``np.sqrt``-style functions, indexing ``x[i]``, writes into output arrays
+(``out[i, j] = ...``), ``for i in range(x.shape[0])`` loops, and calls to other kernels and to
+the primitives below.
+
+Two other kinds of function sit at the edges of a kernel:
+
+* **primitives** (``sub_into``, ``matvec_into``, ``dot``, ...) have a vectorised NumPy body for
+  the reference path and an explicit loop (:func:`compiled_as`) that numba compiles instead, so
+  the compiled loop allocates nothing per tick. Both compute the same sums in the same order;
+  only the last bits of a BLAS call may differ.
+* **boundaries** (:func:`boundary`) are where a kernel reaches a model, a plant or a ρ law. On
+  the reference path they call the object (``Model`` methods, the ``plant_acceleration``
+  oracle, ``RhoLaw.update``); in the compiled loop :mod:`robustarm.fast.compiled` substitutes an
+  implementation over packed parameter arrays that calls the models' own kernels.
+
+Nothing here imports numba: the reference path never needs it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import numpy as np
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+KERNELS: list[Callable[..., Any]] = []
+"""Every function whose body the compiled engine compiles as it is."""
+
+COMPILED_AS: dict[Callable[..., Any], Callable[..., Any]] = {}
+"""Primitive -> the loop numba compiles in its place."""
+
+BOUNDARIES: dict[str, Callable[..., Any]] = {}
+"""Boundary name -> the reference (object-calling) function; robustarm.fast substitutes each."""
+
+
+def kernel(f: F) -> F:
+    """Mark ``f`` as arithmetic both engines run: keep its body numba-compatible (see above)."""
+    KERNELS.append(f)
+    return f
+
+
+def compiled_as(loop: Callable[..., Any]) -> Callable[[F], F]:
+    """Give a vectorised primitive the explicit loop numba compiles in its place."""
+
+    def mark(f: F) -> F:
+        COMPILED_AS[f] = loop
+        return f
+
+    return mark
+
+
+def boundary(f: F) -> F:
+    """Mark ``f`` as a call out of a kernel into an object; the compiled engine replaces it."""
+    BOUNDARIES[f.__name__] = f
+    return f
+
+
+# -- primitives: (n,) vectors and (n, n) matrices ---------------------------------------------
+
+
+def _sub_loop(a: Any, b: Any, out: Any) -> None:
+    for i in range(out.shape[0]):
+        out[i] = a[i] - b[i]
+
+
+@compiled_as(_sub_loop)
+def sub_into(a: Any, b: Any, out: Any) -> None:
+    """out = a − b."""
+    np.subtract(a, b, out=out)
+
+
+def _add_loop(a: Any, b: Any, out: Any) -> None:
+    for i in range(out.shape[0]):
+        out[i] = a[i] + b[i]
+
+
+@compiled_as(_add_loop)
+def add_into(a: Any, b: Any, out: Any) -> None:
+    """out = a + b."""
+    np.add(a, b, out=out)
+
+
+def _matvec_loop(M: Any, v: Any, out: Any) -> None:
+    for i in range(out.shape[0]):
+        s = 0.0
+        for j in range(v.shape[0]):
+            s += M[i, j] * v[j]
+        out[i] = s
+
+
+@compiled_as(_matvec_loop)
+def matvec_into(M: Any, v: Any, out: Any) -> None:
+    """out = M v."""
+    np.matmul(M, v, out=out)
+
+
+def _matvec_add_loop(M: Any, v: Any, out: Any) -> None:
+    for i in range(out.shape[0]):
+        s = 0.0
+        for j in range(v.shape[0]):
+            s += M[i, j] * v[j]
+        out[i] = out[i] + s
+
+
+@compiled_as(_matvec_add_loop)
+def matvec_add_into(M: Any, v: Any, out: Any) -> None:
+    """out = out + M v."""
+    out += M @ v
+
+
+def _dot_loop(a: Any, b: Any) -> float:
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * b[i]
+    return s
+
+
+@compiled_as(_dot_loop)
+def dot(a: Any, b: Any) -> float:
+    """aᵀ b."""
+    return float(a @ b)
+
+
+def _norm_loop(a: Any) -> float:
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * a[i]
+    return float(np.sqrt(s))
+
+
+@compiled_as(_norm_loop)
+def norm(a: Any) -> float:
+    """‖a‖₂."""
+    return float(np.linalg.norm(a))
+
+
+def _scale_loop(alpha: float, a: Any, out: Any) -> None:
+    for i in range(out.shape[0]):
+        out[i] = alpha * a[i]
+
+
+@compiled_as(_scale_loop)
+def scale_into(alpha: float, a: Any, out: Any) -> None:
+    """out = α a."""
+    np.multiply(alpha, a, out=out)
+
+
+def _fill_loop(value: float, out: Any) -> None:
+    for i in range(out.shape[0]):
+        out[i] = value
+
+
+@compiled_as(_fill_loop)
+def fill_into(value: float, out: Any) -> None:
+    """out[:] = value."""
+    out.fill(value)
+
+
+def components(x: Any) -> Any:
+    """``(..., m)`` → ``(m, ...)``: the component-first view a model kernel indexes as ``x[i]``."""
+    return np.moveaxis(np.asarray(x, dtype=float), -1, 0)
