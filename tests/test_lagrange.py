@@ -389,3 +389,15 @@ def test_point_mass_lumping_keeps_first_and_second_moments() -> None:
     # Inertia about the frame origin is additive: I_C + m |r|² about z.
     izz_origin = lumped.inertia[2][2] + 3.0 * lumped.com[0] ** 2
     assert izz_origin == pytest.approx(0.02 + 2.0 * 0.1**2 + 1.0 * 0.4**2)
+
+
+def test_forward_kinematics_of_the_lagrangian_two_link_matches_the_closed_form() -> None:
+    from robustarm.models import LagrangianChain, TwoLinkArm, TwoLinkParams
+
+    params = TwoLinkParams(a1=0.7, a2=0.4)
+    q = np.array([[0.3, -1.2], [2.0, 0.5]])
+    np.testing.assert_allclose(
+        LagrangianChain.two_link(params).joint_positions(q),
+        TwoLinkArm(params).joint_positions(q),
+        atol=1e-12,
+    )

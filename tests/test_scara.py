@@ -146,3 +146,15 @@ def test_tip_payload_closed_form_equals_tree(rng) -> None:
         tree.potential_energy(q) - scara_tree().potential_energy(q),
         atol=1e-12,
     )
+
+
+def test_closed_form_forward_kinematics_matches_the_tree(rng) -> None:
+    from robustarm.models.scara_tree import scara_tree
+
+    for geometry in (REAL, WRONG):
+        closed, tree = ScaraArm(params_from_geometry(geometry)), scara_tree(geometry)
+        q = rng.uniform(-1, 1, (6, 4))
+        points = closed.joint_positions(q)
+        assert points.shape == (6, 5, 3)
+        np.testing.assert_allclose(points[:, :4], tree.joint_positions(q), atol=1e-12)
+        np.testing.assert_allclose(points[:, 4], tree.tip_position(q), atol=1e-12)

@@ -45,20 +45,27 @@ def _chain(config: ChainConfig) -> Model:
         matrix = np.asarray(values, dtype=float)
         return tuple(map(tuple, np.diag(matrix) if matrix.ndim == 1 else matrix))
 
+    def vector3(values: tuple[float, ...]) -> Any:
+        # Length 3 is checked by the constructors, with a message naming the quantity.
+        return tuple(values)
+
     try:
         joints = tuple(
             ChainJoint(
                 name=j.name,
                 kind=j.kind,
-                axis=j.axis,
-                placement=Placement(j.xyz, j.rpy),
-                bodies=tuple(RigidBody(b.mass, b.com, inertia(b.inertia)) for b in j.bodies),
+                axis=vector3(j.axis),
+                placement=Placement(vector3(j.xyz), vector3(j.rpy)),
+                bodies=tuple(
+                    RigidBody(b.mass, vector3(b.com), inertia(b.inertia)) for b in j.bodies
+                ),
                 rotor_inertia=j.rotor_inertia,
                 gear_ratio=j.gear_ratio,
             )
             for j in config.joints
         )
-        return from_chain(Chain(joints, config.gravity, Placement(config.tip_xyz)))
+        tip = Placement(vector3(config.tip_xyz))
+        return from_chain(Chain(joints, vector3(config.gravity), tip))
     except ValueError as exc:
         raise ConfigError(f"plant.chain: {exc}") from None
 

@@ -125,6 +125,12 @@ class LagrangianChain:
     def joint_units(self) -> tuple[str, ...]:
         return tuple("rad" if r else "m" for r in self.chain.revolute)
 
+    def joint_positions(self, q: Array) -> Array:
+        """Origins of the DH frames 0 … n (the base, each joint, the tip) : (..., n+1, 3) [m]."""
+        from robustarm.models.dh_kinematics import forward_kinematics
+
+        return forward_kinematics(self.chain.joints, np.asarray(q, dtype=float)).p.copy()
+
     def _at(self, q: Array) -> Configuration:
         q = np.asarray(q, dtype=float)
         key = (q.shape, q.tobytes())

@@ -199,6 +199,37 @@ def gravity(theta: Array, q: Array) -> Array:
     return np.ascontiguousarray(np.moveaxis(out, 0, -1))
 
 
+def joint_positions(theta: Array, q: Array) -> Array:
+    """Forward kinematics: the origins of joint frames 1–4 and the tip : (..., 5, 3) [m].
+
+    The frames are those of :mod:`robustarm.models.scara` (the tree's): joint 1 on top of the
+    base, joint 2 on top of link 1, joint 3 at the end of link 2 moved by d3, joint 4 at the
+    quill's lower end, the tip at the flange's lower face. The heights follow from the centres
+    of mass: arm height h = z2 − z1, base length z1 − h/2, quill length a3 = 2 (top − z3).
+    """
+    a1, a2, *rest = _unpack(theta)
+    z1, z2, z3, z_p = rest[10], rest[11], rest[12], rest[-1]
+    h = z2 - z1
+    base, top = z1 - h / 2, z2 - h / 2  # joint 1's height; joints 2 and 3's at d3 = 0
+    quill = 2 * (top - z3)
+    q1, q12, d3 = q[..., 0], q[..., 0] + q[..., 1], q[..., 2]
+    x1, y1 = a1 * np.cos(q1), a1 * np.sin(q1)
+    x2, y2 = x1 + a2 * np.cos(q12), y1 + a2 * np.sin(q12)
+    zero = 0 * q1
+    rows = [
+        (zero, zero, base + zero),
+        (x1, y1, top + zero),
+        (x2, y2, top + d3),
+        (x2, y2, top + d3 - quill),
+        (x2, y2, z_p + d3),
+    ]
+    out = np.empty((*np.shape(q1), len(rows), 3))
+    for i, row in enumerate(rows):
+        for k, value in enumerate(row):
+            out[..., i, k] = value
+    return out
+
+
 def potential_energy(theta: Array, q: Array) -> Array:
     """U(q) : (...) [J] (eq. 2.38), heights along +z from the world origin."""
     *_, m1, m2, m3, m4, _I1, _I2, _I3, _I4, z1, z2, z3, z4, g, m_p, z_p = _unpack(theta)
@@ -241,6 +272,10 @@ class ScaraArm:
 
     def potential_energy(self, q: Array) -> Array:
         return potential_energy(self.theta, np.asarray(q, dtype=float))
+
+    def joint_positions(self, q: Array) -> Array:
+        """Joint frames 1–4 and the tip (..., 5, 3) [m] (see :func:`joint_positions`)."""
+        return joint_positions(self.theta, np.asarray(q, dtype=float))
 
     def with_payload(self, mass: float) -> ScaraArm:
         """The same arm carrying a point mass [kg] at the tip, on the axis of joint 4."""
