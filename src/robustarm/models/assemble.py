@@ -7,10 +7,12 @@ broadcast against each other.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
+from robustarm.fast.ops import components
 from robustarm.models.base import Array
 
 
@@ -35,3 +37,22 @@ def vector(entries: Sequence[Array | float]) -> Array:
     for i, x in enumerate(entries):
         out[..., i] = x
     return out
+
+
+def call_matrix_kernel(kernel: Callable[..., None], n: int, theta: Array, *vectors: Array) -> Array:
+    """Run an ``*_into(p, *vectors, out)`` kernel that fills an (n, n, ...) output, and return it
+    batch-first, (..., n, n): the NumPy face of the kernels the compiled loop also runs."""
+    p, parts = unpack(theta), [components(v) for v in vectors]
+    shape = np.broadcast_shapes(np.shape(p[0]), *(v.shape[1:] for v in parts))
+    out: Any = np.empty((n, n, *shape))
+    kernel(p, *parts, out)
+    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
+
+
+def call_vector_kernel(kernel: Callable[..., None], n: int, theta: Array, *vectors: Array) -> Array:
+    """As :func:`call_matrix_kernel`, for a kernel that fills an (n, ...) output : (..., n)."""
+    p, parts = unpack(theta), [components(v) for v in vectors]
+    shape = np.broadcast_shapes(np.shape(p[0]), *(v.shape[1:] for v in parts))
+    out: Any = np.empty((n, *shape))
+    kernel(p, *parts, out)
+    return np.ascontiguousarray(np.moveaxis(out, 0, -1))

@@ -18,7 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.fast.ops import components, kernel
+from robustarm.fast.ops import kernel
+from robustarm.models.assemble import call_matrix_kernel, call_vector_kernel
 from robustarm.models.assemble import square as _square
 from robustarm.models.assemble import unpack as _unpack
 from robustarm.models.assemble import vector as _vector
@@ -119,27 +120,17 @@ def gravity_into(p: Any, q: Array, out: Array) -> None:
 
 def mass_matrix(theta: Array, q: Array) -> Array:
     """B(q) : (..., 2, 2) of eq. 2.69 (see :func:`mass_matrix_into`)."""
-    p, q_ = _unpack(theta), components(q)
-    out = np.empty((2, 2, *np.broadcast_shapes(np.shape(p[0]), q_.shape[1:])))
-    mass_matrix_into(p, q_, out)
-    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
+    return call_matrix_kernel(mass_matrix_into, 2, theta, q)
 
 
 def coriolis(theta: Array, q: Array, dq: Array) -> Array:
     """C(q, q̇) : (..., 2, 2) (see :func:`coriolis_into`)."""
-    p, q_, dq_ = _unpack(theta), components(q), components(dq)
-    shape = np.broadcast_shapes(np.shape(p[0]), q_.shape[1:], dq_.shape[1:])
-    out = np.empty((2, 2, *shape))
-    coriolis_into(p, q_, dq_, out)
-    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
+    return call_matrix_kernel(coriolis_into, 2, theta, q, dq)
 
 
 def gravity(theta: Array, q: Array) -> Array:
     """g(q) : (..., 2) (see :func:`gravity_into`)."""
-    p, q_ = _unpack(theta), components(q)
-    out = np.empty((2, *np.broadcast_shapes(np.shape(p[0]), q_.shape[1:])))
-    gravity_into(p, q_, out)
-    return np.ascontiguousarray(np.moveaxis(out, 0, -1))
+    return call_vector_kernel(gravity_into, 2, theta, q)
 
 
 def potential_energy(theta: Array, q: Array) -> Array:
