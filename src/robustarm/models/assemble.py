@@ -8,7 +8,7 @@ broadcast against each other.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -56,3 +56,36 @@ def call_vector_kernel(kernel: Callable[..., None], n: int, theta: Array, *vecto
     out: Any = np.empty((n, *shape))
     kernel(p, *parts, out)
     return np.ascontiguousarray(np.moveaxis(out, 0, -1))
+
+
+class PackedKernelMethods:
+    """The Model protocol's methods for a closed-form arm whose arithmetic is a module of
+    packed-parameter kernels (``mass_matrix(theta, q)``, ``coriolis``, ``gravity``,
+    ``potential_energy``, ``joint_positions``): one set of wrappers for every such arm.
+
+    A subclass sets ``_kernels`` to its kernel module and has ``theta`` and ``joint_friction``.
+    """
+
+    _kernels: ClassVar[Any]
+    theta: Array
+    joint_friction: Any
+
+    def mass_matrix(self, q: Array) -> Array:
+        return self._kernels.mass_matrix(self.theta, np.asarray(q, dtype=float))
+
+    def coriolis(self, q: Array, dq: Array) -> Array:
+        q_, dq_ = np.asarray(q, dtype=float), np.asarray(dq, dtype=float)
+        return self._kernels.coriolis(self.theta, q_, dq_)
+
+    def gravity(self, q: Array) -> Array:
+        return self._kernels.gravity(self.theta, np.asarray(q, dtype=float))
+
+    def friction(self, dq: Array) -> Array:
+        return self.joint_friction(dq)
+
+    def potential_energy(self, q: Array) -> Array:
+        return self._kernels.potential_energy(self.theta, np.asarray(q, dtype=float))
+
+    def joint_positions(self, q: Array) -> Array:
+        """Forward kinematics : (..., points, 3) [m] (see the kernel module's function)."""
+        return self._kernels.joint_positions(self.theta, np.asarray(q, dtype=float))

@@ -24,13 +24,14 @@ not modelled (the seed gives none for the SCARA).
 from __future__ import annotations
 
 import dataclasses
+import sys
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from robustarm.fast.ops import kernel
-from robustarm.models.assemble import call_matrix_kernel, call_vector_kernel
+from robustarm.models.assemble import PackedKernelMethods, call_matrix_kernel, call_vector_kernel
 from robustarm.models.assemble import unpack as _unpack
 from robustarm.models.base import Array
 from robustarm.models.friction import Friction
@@ -229,7 +230,7 @@ def potential_energy(theta: Array, q: Array) -> Array:
 
 
 @dataclass(frozen=True)
-class ScaraArm:
+class ScaraArm(PackedKernelMethods):
     """The closed-form SCARA as a :class:`~robustarm.models.base.Model` (default: the real tree).
 
     ``theta`` is ``(19,)`` for one arm or ``(B, 19)`` for a batch; ``q`` broadcasts against it.
@@ -248,25 +249,7 @@ class ScaraArm:
     n = 4
     joint_names = JOINT_NAMES
     joint_units = JOINT_UNITS
-
-    def mass_matrix(self, q: Array) -> Array:
-        return mass_matrix(self.theta, np.asarray(q, dtype=float))
-
-    def coriolis(self, q: Array, dq: Array) -> Array:
-        return coriolis(self.theta, np.asarray(q, dtype=float), np.asarray(dq, dtype=float))
-
-    def gravity(self, q: Array) -> Array:
-        return gravity(self.theta, np.asarray(q, dtype=float))
-
-    def friction(self, dq: Array) -> Array:
-        return self.joint_friction(dq)
-
-    def potential_energy(self, q: Array) -> Array:
-        return potential_energy(self.theta, np.asarray(q, dtype=float))
-
-    def joint_positions(self, q: Array) -> Array:
-        """Joint frames 1–4 and the tip (..., 5, 3) [m] (see :func:`joint_positions`)."""
-        return joint_positions(self.theta, np.asarray(q, dtype=float))
+    _kernels: ClassVar[Any] = sys.modules[__name__]  # this module's kernels
 
     def with_payload(self, mass: float) -> ScaraArm:
         """The same arm carrying a point mass [kg] at the tip, on the axis of joint 4."""

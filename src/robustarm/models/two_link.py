@@ -13,13 +13,14 @@ run under NumPy (component-first arrays broadcast over batch axes) and under num
 from __future__ import annotations
 
 import dataclasses
+import sys
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from robustarm.fast.ops import kernel
-from robustarm.models.assemble import call_matrix_kernel, call_vector_kernel
+from robustarm.models.assemble import PackedKernelMethods, call_matrix_kernel, call_vector_kernel
 from robustarm.models.assemble import square as _square
 from robustarm.models.assemble import unpack as _unpack
 from robustarm.models.assemble import vector as _vector
@@ -221,7 +222,7 @@ def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
 
 
 @dataclass(frozen=True)
-class TwoLinkArm:
+class TwoLinkArm(PackedKernelMethods):
     """The two-link arm as a :class:`~robustarm.models.base.Model`.
 
     ``theta`` is ``(16,)`` for one arm or ``(B, 16)`` for a batch of arms;
@@ -239,25 +240,7 @@ class TwoLinkArm:
     n = 2
     joint_names = ("joint 1", "joint 2")
     joint_units = ("rad", "rad")
-
-    def mass_matrix(self, q: Array) -> Array:
-        return mass_matrix(self.theta, np.asarray(q, dtype=float))
-
-    def coriolis(self, q: Array, dq: Array) -> Array:
-        return coriolis(self.theta, np.asarray(q, dtype=float), np.asarray(dq, dtype=float))
-
-    def gravity(self, q: Array) -> Array:
-        return gravity(self.theta, np.asarray(q, dtype=float))
-
-    def friction(self, dq: Array) -> Array:
-        return self.joint_friction(dq)
-
-    def potential_energy(self, q: Array) -> Array:
-        return potential_energy(self.theta, np.asarray(q, dtype=float))
-
-    def joint_positions(self, q: Array) -> Array:
-        """Base, elbow and tip positions (..., 3, 3) [m] (rows: points; columns: x, y, z)."""
-        return joint_positions(self.theta, np.asarray(q, dtype=float))
+    _kernels: ClassVar[Any] = sys.modules[__name__]  # this module's kernels
 
     def regressor(self, q: Array, dq: Array, ddq: Array) -> Array:
         """Y : (..., 2, 8) of eq. 2.71."""
