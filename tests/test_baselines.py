@@ -90,3 +90,18 @@ def test_compare_refuses_different_plants(tmp_path) -> None:
     )
     assert out.returncode == 2 and "differs" in out.stderr and "[model]" in out.stderr
     assert not (tmp_path / "cmp").exists()
+
+
+def test_a_run_folders_own_config_compares_with_its_experiment(tmp_path) -> None:
+    import dataclasses
+
+    from robustarm.build import build
+    from robustarm.compare import check_comparable
+    from robustarm.config import dump_experiment
+    from robustarm.runs import resolved_config
+
+    config = load_experiment(bundled_experiments()["seed_ct_uncertain"])
+    resolved = dataclasses.replace(resolved_config(build(config)), name="again")
+    path = tmp_path / "config.toml"
+    path.write_text(dump_experiment(resolved), encoding="utf-8")
+    check_comparable([config, load_experiment(path)])  # every parameter written out: still equal

@@ -204,3 +204,8 @@ def test_the_documented_example_loads(tmp_path) -> None:
     # ct: 2 Kd; online: 3 K × 2 ε; fixed: 1; each × 2 percent × 2 dt_control.
     assert len(campaign.points) == (2 + 6 + 1) * 4 and campaign.samples == 4
     assert run_spec(campaign, 0).config.controller.Kp == (64.0, 81.0)
+
+
+def test_variant_names_are_plain_names(tmp_path) -> None:
+    with pytest.raises(ConfigError, match="plain name"):
+        load(tmp_path, BASE + '[grid.variants."a/b"]\nset = {}\n')

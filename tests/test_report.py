@@ -269,3 +269,16 @@ def test_report_renders_in_headless_chromium(run_folder: Path, tmp_path: Path) -
     ink = (pixels < 200).any(axis=-1).mean()  # share of pixels that are not near-white
     assert ink > 0.02, f"the page looks blank ({ink:.1%} ink)"
     assert len(np.unique(pixels.reshape(-1, 3), axis=0)) > 50  # text, tables and a plot
+
+
+def test_a_symlinked_file_is_never_embedded(tmp_path: Path) -> None:
+    from robustarm.config import ConfigError
+
+    secret = tmp_path / "secret.png"
+    png(secret)
+    folder = tmp_path / "received"
+    folder.mkdir()
+    (folder / "plot.png").symlink_to(secret)
+    with pytest.raises(ConfigError, match="symbolic link"):
+        write_report(folder)
+    assert not (folder / "report.html").exists()
