@@ -18,9 +18,9 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from robustarm.campaign import DaskExecutor, LocalExecutor, load_campaign, run_campaign
-from robustarm.campaign.shipped import resolve_campaign
-from robustarm.campaign.storage import TABLE
+from robustarm.workflows.campaign import DaskExecutor, LocalExecutor, load_campaign, run_campaign
+from robustarm.workflows.campaign.shipped import resolve_campaign
+from robustarm.workflows.campaign.storage import TABLE
 
 
 def _rows(folder: Path) -> list[dict[str, object]]:

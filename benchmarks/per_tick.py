@@ -42,8 +42,8 @@ def bench_controllers(quick: bool) -> list[Row]:
     )
     from robustarm.control import ConstantGain
     from robustarm.control.pd_plus import PDPlus
+    from robustarm.models.closed_form.scara import ScaraArm
     from robustarm.models.robots import load_robot
-    from robustarm.models.scara_closed_form import ScaraArm
     from robustarm.trajectories import Sinusoid
 
     calls = 300 if quick else 2000

@@ -96,8 +96,8 @@ def bench_two_link(quick: bool) -> list[Row]:
 def bench_scara(quick: bool) -> list[Row]:
     from benchmarks.baselines import scara as hand
     from robustarm import AdaptiveRho, Plant, RobustInverseDynamics, simulate
-    from robustarm.models.scara import WRONG
-    from robustarm.models.scara_closed_form import ScaraArm, params_from_geometry
+    from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
+    from robustarm.models.scara_geometry import WRONG
     from robustarm.trajectories import Quintic
 
     t_final = 2.0 if quick else 10.0

@@ -28,7 +28,7 @@ OMEGA = (1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2)
 def _setup() -> tuple[Any, Any, dict[str, Any]]:
     from robustarm import AdaptiveRho, ComputedTorque, Plant, RobustInverseDynamics
     from robustarm.models.robots import load_robot
-    from robustarm.models.wrong_copy import ParameterChange, wrong_copy
+    from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy
     from robustarm.trajectories import Sinusoid
 
     panda = load_robot("panda")

@@ -8,7 +8,8 @@ from pathlib import Path
 
 from robustarm import load_experiment, run_experiment
 from robustarm.experiments import bundled_experiments
-from robustarm.runs import atomic_folder, write_run
+from robustarm.output.folders import atomic_folder
+from robustarm.workflows.run import write_run
 
 t_final = sys.argv[1] if len(sys.argv) > 1 else "10"
 out = Path(sys.argv[2] if len(sys.argv) > 2 else "out/k15_midpoint")

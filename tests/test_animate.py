@@ -12,13 +12,14 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from robustarm.animate import animate_run, load_run
-from robustarm.animate_figure import arm_figure
-from robustarm.animate_paths import arm_paths, frame_indices
-from robustarm.animate_writer import gif_durations
 from robustarm.config import ConfigError, load_experiment
 from robustarm.experiments import bundled_experiments
-from robustarm.runs import atomic_folder, run_experiment, write_run
+from robustarm.output.animate import animate_run, load_run
+from robustarm.output.animate.figure import arm_figure
+from robustarm.output.animate.paths import arm_paths, frame_indices
+from robustarm.output.animate.writer import gif_durations
+from robustarm.output.folders import atomic_folder
+from robustarm.workflows.run import run_experiment, write_run
 
 
 def make_run(folder: Path, experiment: str, t_final: float) -> Path:

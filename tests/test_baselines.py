@@ -14,7 +14,7 @@ from robustarm.control.pd_gravity import PDGravity
 from robustarm.control.sliding_mode import SlidingMode
 from robustarm.control.slotine_li import split_regressor
 from robustarm.experiments import bundled_experiments
-from robustarm.runs import run_experiment
+from robustarm.workflows.run import run_experiment
 
 
 def test_split_regressor_gives_b_a_plus_c_v_plus_g(rng) -> None:
@@ -45,7 +45,7 @@ def test_sliding_mode_reaches_its_boundary_layer() -> None:
 
 
 def _seed_reference(config):
-    from robustarm.build import build
+    from robustarm.config.builders import build
 
     return build(config).trajectory
 
@@ -89,8 +89,8 @@ def test_compare_writes_one_table_and_overlays(tmp_path) -> None:
 def test_compare_refuses_different_conditions() -> None:
     import dataclasses
 
-    from robustarm.compare import check_comparable
     from robustarm.config import ActuatorsConfig, ConfigError
+    from robustarm.workflows.compare import check_comparable
 
     ideal = load_experiment(bundled_experiments()["seed_adaptive_k1000_eps007"])
     limited = dataclasses.replace(
@@ -111,10 +111,10 @@ def test_compare_refuses_different_plants(tmp_path) -> None:
 def test_a_run_folders_own_config_compares_with_its_experiment(tmp_path) -> None:
     import dataclasses
 
-    from robustarm.build import build
-    from robustarm.compare import check_comparable
     from robustarm.config import dump_experiment
-    from robustarm.runs import resolved_config
+    from robustarm.config.builders import build
+    from robustarm.workflows.compare import check_comparable
+    from robustarm.workflows.run import resolved_config
 
     config = load_experiment(bundled_experiments()["seed_ct_uncertain"])
     resolved = dataclasses.replace(resolved_config(build(config)), name="again")
@@ -134,8 +134,8 @@ controller = { type = "pd_gravity", Kp = [400, 400], Kd = [40, 40] }
 
 
 def test_compare_runs_the_points_of_a_campaign_file(tmp_path) -> None:
-    from robustarm.compare import variant_configs
     from robustarm.config import ConfigError
+    from robustarm.workflows.compare import variant_configs
 
     path = tmp_path / "comparison.toml"
     path.write_text(COMPARISON, encoding="utf-8")
@@ -156,9 +156,9 @@ def test_compare_runs_the_points_of_a_campaign_file(tmp_path) -> None:
 
 
 def test_the_shipped_noisy_comparison_compares_laws_and_baselines() -> None:
-    from robustarm.build import build
-    from robustarm.campaign.shipped import is_campaign_file, resolve_campaign
-    from robustarm.compare import check_comparable, variant_configs
+    from robustarm.config.builders import build
+    from robustarm.workflows.campaign.shipped import is_campaign_file, resolve_campaign
+    from robustarm.workflows.compare import check_comparable, variant_configs
 
     assert is_campaign_file("seed_noisy_compare") and not is_campaign_file("seed_noisy")
     configs = variant_configs(resolve_campaign("seed_noisy_compare"))
@@ -188,8 +188,8 @@ def test_slotine_li_anti_windup_keeps_tracking_under_torque_limits() -> None:
     """Without it π̂ winds up while the drives saturate and the arm is lost; holding π̂ while
     the computed torque exceeds the known limits keeps the error small (seed_noisy: noise,
     16-bit encoders, 1500/800 N·m limits)."""
-    from robustarm.campaign.shipped import resolve_campaign
-    from robustarm.compare import variant_configs
+    from robustarm.workflows.campaign.shipped import resolve_campaign
+    from robustarm.workflows.compare import variant_configs
 
     configs = {c.name: c for c in variant_configs(resolve_campaign("seed_noisy_compare"))}
     late = {}

@@ -19,18 +19,18 @@ from typing import Any
 import pyarrow.parquet as pq
 import pytest
 
-from robustarm.campaign import (
+from robustarm.config import ConfigError
+from robustarm.workflows.campaign import (
     DaskExecutor,
     LocalExecutor,
     load_campaign,
     run_campaign,
     summarize,
 )
-from robustarm.campaign.distributions import UniformDistribution
-from robustarm.campaign.resolved import Campaign
-from robustarm.campaign.sampling import draws, sample_seed
-from robustarm.campaign.storage import FAILURES, PARTS, TABLE
-from robustarm.config import ConfigError
+from robustarm.workflows.campaign.distributions import UniformDistribution
+from robustarm.workflows.campaign.resolved import Campaign
+from robustarm.workflows.campaign.sampling import draws, sample_seed
+from robustarm.workflows.campaign.storage import FAILURES, PARTS, TABLE
 
 CAMPAIGN = """
 base = "seed_adaptive_k1000"

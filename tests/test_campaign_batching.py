@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from robustarm.build import build
-from robustarm.campaign.batching import batch_key, chunk_metrics
 from robustarm.config import load_experiment
+from robustarm.config.builders import build
 from robustarm.experiments import resolve_experiment
 from robustarm.simulate import simulate
+from robustarm.workflows.campaign.batching import batch_key, chunk_metrics
 
 
 def experiment(name: str, *overrides: str):
@@ -74,9 +74,9 @@ def test_conditions_take_the_reference_loop_and_trees_batch() -> None:
 
 
 def test_a_runs_seed_seeds_its_sensors() -> None:
-    from robustarm.campaign.grid import expand
-    from robustarm.campaign.sampling import run_spec
-    from robustarm.campaign.schema import parse_campaign
+    from robustarm.workflows.campaign.grid import expand
+    from robustarm.workflows.campaign.sampling import run_spec
+    from robustarm.workflows.campaign.schema import parse_campaign
 
     text = {
         "base": "seed_noisy",

@@ -132,7 +132,7 @@ def test_set_overrides_campaign_keys_and_is_recorded(tmp_path) -> None:
 
 
 def test_set_replaces_a_grid_axis_written_as_a_dotted_key(tmp_path) -> None:
-    from robustarm.campaign.grid import load_campaign
+    from robustarm.workflows.campaign.grid import load_campaign
 
     path = tmp_path / "grid.toml"
     path.write_text(GOOD + '[grid]\n"controller.Kp" = [[49, 68], [100, 100]]\n', encoding="utf-8")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from robustarm.campaign import Campaign, LocalExecutor
+from robustarm.workflows.campaign import Campaign, LocalExecutor
 
 MARKER = "ROBUSTARM_TEST_DEATHS"
 

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robustarm.campaign import (
+from robustarm.config import ComputedTorqueConfig, ConfigError, RobustConfig
+from robustarm.workflows.campaign import (
     Campaign,
     NormalDistribution,
     RelativeDistribution,
@@ -16,9 +17,8 @@ from robustarm.campaign import (
     run_spec,
     shipped_campaigns,
 )
-from robustarm.campaign.overrides import toml_literal
-from robustarm.campaign.sampling import nominal
-from robustarm.config import ComputedTorqueConfig, ConfigError, RobustConfig
+from robustarm.workflows.campaign.overrides import toml_literal
+from robustarm.workflows.campaign.sampling import nominal
 
 BASE = """
 base = "seed_adaptive_k1000"
@@ -195,7 +195,7 @@ def test_nominal_defaults() -> None:
 
 
 def test_the_documented_example_loads(tmp_path) -> None:
-    import robustarm.campaign.schema as schema
+    import robustarm.workflows.campaign.schema as schema
 
     doc = schema.__doc__ or ""
     example = doc.split("Top-level keys::", 1)[1].split("\nOverrides,", 1)[0]

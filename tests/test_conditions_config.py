@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robustarm.build import build
 from robustarm.config import ConfigError, dump_experiment, load_experiment
+from robustarm.config.builders import build
 from robustarm.experiments import bundled_experiments
-from robustarm.runs import describe, run_experiment
+from robustarm.workflows.run import describe, run_experiment
 
 BASE = """
 name = "t"

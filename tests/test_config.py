@@ -7,13 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robustarm.build import build
 from robustarm.config import (
     AdaptiveRhoConfig,
     ConfigError,
     dump_experiment,
     load_experiment,
 )
+from robustarm.config.builders import build
 from robustarm.control import RobustInverseDynamics
 from robustarm.experiments import FIGURES, bundled_experiments
 

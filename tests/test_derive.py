@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from robustarm.derive import compiled_model, derive, derive_text, generic_base_parameters
 from robustarm.models import TwoLinkArm, TwoLinkParams, inverse_dynamics
 from robustarm.models.base_parameters import base_parameters
-from robustarm.models.checks import check_model
+from robustarm.models.conformance import check_model
 from robustarm.models.lagrange import LagrangianChain
-from robustarm.models.lagrange_motor_scara import MotorScaraParams
+from robustarm.models.lagrange.motor_scara import MotorScaraParams
+from robustarm.workflows.derive import compiled_model, derive, derive_text, generic_base_parameters
 
 MOTORS = TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)
 

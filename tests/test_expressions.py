@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from robustarm.expressions import ExpressionError, parse_number
+from robustarm.config.expressions import ExpressionError, parse_number
 
 
 @pytest.mark.parametrize(

@@ -27,11 +27,12 @@ from robustarm import (
     seed_reference,
     simulate,
 )
+from robustarm import kernels as ops
 from robustarm.control import ConstantGain, NonlinearDerivativeGain, NonlinearProportionalGain
 from robustarm.control.pd_plus import PDPlus
-from robustarm.fast import compiled_support, ops
-from robustarm.models.scara import WRONG
-from robustarm.models.scara_closed_form import ScaraArm, params_from_geometry
+from robustarm.fast import compiled_support
+from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
+from robustarm.models.scara_geometry import WRONG
 from robustarm.trajectories import Quintic
 
 pytest.importorskip("numba")

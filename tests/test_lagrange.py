@@ -9,8 +9,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from robustarm.build import build
 from robustarm.config import load_experiment
+from robustarm.config.builders import build
 from robustarm.experiments import bundled_experiments
 from robustarm.models import (
     Model,
@@ -21,16 +21,22 @@ from robustarm.models import (
     inverse_dynamics,
 )
 from robustarm.models.base_parameters import base_parameters
-from robustarm.models.chain_regressor import inertia_first_order, parameter_names
-from robustarm.models.checks import check_model
+from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
+from robustarm.models.conformance import check_model
 from robustarm.models.friction import Friction
 from robustarm.models.lagrange import LagrangianChain
-from robustarm.models.lagrange_motor_scara import MotorScaraParams
+from robustarm.models.lagrange.motor_scara import MotorScaraParams
+from robustarm.models.lagrange.regressor import inertia_first_order, parameter_names
+from robustarm.models.lagrange.serial_chain import (
+    DHJoint,
+    Link,
+    Rotor,
+    SerialChain,
+    diagonal_inertia,
+)
 from robustarm.models.robots import load_robot
-from robustarm.models.scara import REAL, WRONG
-from robustarm.models.scara_closed_form import ScaraArm, params_from_geometry
-from robustarm.models.serial_chain import DHJoint, Link, Rotor, SerialChain, diagonal_inertia
-from robustarm.models.two_link_tree import two_link_tree
+from robustarm.models.scara_geometry import REAL, WRONG
+from robustarm.models.tree.two_link import two_link_tree
 from robustarm.simulate import simulate
 
 MOTORS = TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)

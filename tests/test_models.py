@@ -13,9 +13,9 @@ from robustarm.models import (
     forward_dynamics,
     inverse_dynamics,
     mass_matrix_rate,
-    two_link,
 )
-from robustarm.models.checks import check_model
+from robustarm.models.closed_form import two_link
+from robustarm.models.conformance import check_model
 
 MODELS = {
     "seed": TwoLinkArm(),

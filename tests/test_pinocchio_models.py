@@ -22,15 +22,14 @@ from robustarm.models import (
     inverse_dynamics,
 )
 from robustarm.models.bodies import Placement, RigidBody, point_mass, solid_box
-from robustarm.models.chain import Chain, ChainJoint
-from robustarm.models.checks import check_model
-from robustarm.models.errors import RobotDescriptionError
-from robustarm.models.payload import with_payload
-from robustarm.models.pinocchio_build import from_chain, from_urdf
-from robustarm.models.pinocchio_model import PinocchioModel
+from robustarm.models.conformance import check_model
 from robustarm.models.robots import builtin_robots, load_robot
-from robustarm.models.two_link_tree import two_link_tree
-from robustarm.models.wrong_copy import ParameterChange, wrong_copy
+from robustarm.models.tree.build import from_chain, from_urdf
+from robustarm.models.tree.chain import Chain, ChainJoint
+from robustarm.models.tree.errors import RobotDescriptionError
+from robustarm.models.tree.model import PinocchioModel, with_payload
+from robustarm.models.tree.two_link import two_link_tree
+from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy
 
 # Parameter sets without motors, where the tree and the closed form must agree exactly.
 TWO_LINK_CASES = {

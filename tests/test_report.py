@@ -18,13 +18,14 @@ import pytest
 from matplotlib.figure import Figure
 from PIL import Image
 
-from robustarm.animate import animate_run
 from robustarm.config import ConfigError, load_experiment
 from robustarm.experiments import FIGURES, bundled_experiments
-from robustarm.report import folder_kind, write_index, write_report
-from robustarm.report_html import data_uri, esc
-from robustarm.report_markdown import markdown_to_html
-from robustarm.runs import atomic_folder, run_experiment, write_run
+from robustarm.output.animate import animate_run
+from robustarm.output.folders import atomic_folder
+from robustarm.output.report import folder_kind, write_index, write_report
+from robustarm.output.report.html import data_uri, esc
+from robustarm.output.report.markdown import markdown_to_html
+from robustarm.workflows.run import run_experiment, write_run
 
 VOID = {"meta", "img", "br", "hr", "input", "link", "source"}
 

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 from robustarm import AdaptiveRho, FixedRho, RobustInverseDynamics
-from robustarm.build import build
 from robustarm.cli import main
 from robustarm.config import ConfigError, dump_experiment, load_experiment
+from robustarm.config.builders import build
 from robustarm.control.rho import adaptive_rho_step
 from robustarm.experiments import bundled_experiments
 from robustarm.fast import compiled_support

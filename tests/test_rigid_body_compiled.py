@@ -33,9 +33,9 @@ from robustarm.fast import compiled, compiled_support, rigid_body  # noqa: E402
 from robustarm.fast.packing import TREE, pack_model  # noqa: E402
 from robustarm.fast.tree_pack import pack_tree  # noqa: E402
 from robustarm.models.friction import Friction  # noqa: E402
-from robustarm.models.pinocchio_model import PinocchioModel  # noqa: E402
 from robustarm.models.robots import load_robot  # noqa: E402
-from robustarm.models.wrong_copy import ParameterChange, wrong_copy  # noqa: E402
+from robustarm.models.tree.model import PinocchioModel  # noqa: E402
+from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy  # noqa: E402
 from robustarm.trajectories import Sinusoid  # noqa: E402
 
 TOLERANCE = 1e-10

@@ -9,9 +9,7 @@ import numpy as np
 import pytest
 
 from robustarm.models import forward_dynamics
-from robustarm.models.checks import check_model
-from robustarm.models.scara import REAL, WRONG, ScaraGeometry, base_body, link_bodies
-from robustarm.models.scara_closed_form import (
+from robustarm.models.closed_form.scara import (
     ScaraArm,
     ScaraParams,
     coriolis,
@@ -19,7 +17,9 @@ from robustarm.models.scara_closed_form import (
     mass_matrix,
     params_from_geometry,
 )
-from robustarm.models.scara_tree import scara_tree
+from robustarm.models.conformance import check_model
+from robustarm.models.scara_geometry import REAL, WRONG, ScaraGeometry, base_body, link_bodies
+from robustarm.models.tree.scara import scara_tree
 
 GEOMETRIES = {"real": REAL, "wrong": WRONG}
 
@@ -132,7 +132,7 @@ def test_bad_parameters_are_rejected() -> None:
 
 def test_tip_payload_closed_form_equals_tree(rng) -> None:
     """A 0.3 kg point mass at the tip: the closed form's m_p against Pinocchio's appended body."""
-    from robustarm.models.scara_tree import scara_tree
+    from robustarm.models.tree.scara import scara_tree
 
     closed, tree = ScaraArm().with_payload(0.3), scara_tree().with_payload(0.3)
     q = rng.uniform(-1, 1, (20, 4))
@@ -149,7 +149,7 @@ def test_tip_payload_closed_form_equals_tree(rng) -> None:
 
 
 def test_closed_form_forward_kinematics_matches_the_tree(rng) -> None:
-    from robustarm.models.scara_tree import scara_tree
+    from robustarm.models.tree.scara import scara_tree
 
     for geometry in (REAL, WRONG):
         closed, tree = ScaraArm(params_from_geometry(geometry)), scara_tree(geometry)

@@ -12,8 +12,8 @@ The public API, in the order a study uses it::
     result.metrics()["late_max_error"]
 """
 
-from robustarm.build import Experiment, build
 from robustarm.config import ConfigError, ExperimentConfig, load_experiment
+from robustarm.config.builders import Experiment, build
 from robustarm.control import (
     AdaptiveRho,
     BoundRho,
@@ -33,9 +33,9 @@ from robustarm.models import (
 )
 from robustarm.plant import Plant
 from robustarm.result import Result
-from robustarm.runs import run_experiment
 from robustarm.simulate import simulate
 from robustarm.trajectories import Hold, Quintic, Reference, Sinusoid, seed_reference
+from robustarm.workflows.run import run_experiment
 
 __version__ = "0.1.0"
 

@@ -2,7 +2,7 @@
 
 The RK4 arithmetic is two elementwise kernels, :func:`rk4_stage` and :func:`rk4_combine`, that
 :func:`rk4_step` applies to whole arrays and the compiled loop applies to each component
-(:mod:`robustarm.fast.ops`), so both engines round the same way.
+(:mod:`robustarm.kernels`), so both engines round the same way.
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from robustarm.fast.ops import kernel
-from robustarm.models.base import Array
+from robustarm.kernels import kernel
+from robustarm.types import Array
 
 
 @kernel

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 METRIC_NAMES = (
     "rms_error",

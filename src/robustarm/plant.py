@@ -16,7 +16,8 @@ import numpy as np
 from robustarm.hardware.actuators import Actuators
 from robustarm.hardware.disturbance import Disturbance
 from robustarm.hardware.payload_change import PayloadChange
-from robustarm.models.base import Array, Model, forward_dynamics
+from robustarm.models.base import Model, forward_dynamics
+from robustarm.types import Array
 
 
 @dataclass(frozen=True)

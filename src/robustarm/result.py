@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.metrics import late_window, to_json, tracking_metrics
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 SERIES_NAMES = ("t", "q", "dq", "q_ref", "dq_ref", "ddq_ref", "e", "de", "tau")
 

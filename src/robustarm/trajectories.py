@@ -11,7 +11,7 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 
 class Reference(NamedTuple):

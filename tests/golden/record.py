@@ -48,8 +48,8 @@ def run(name: str, *, engine: str, t_final: float | None = None) -> Any:
     """A bundled experiment's Result on ``engine`` (its own t_final unless given)."""
     import dataclasses
 
-    from robustarm.build import build
     from robustarm.config import load_experiment
+    from robustarm.config.builders import build
     from robustarm.experiments import bundled_experiments
     from robustarm.simulate import simulate
 

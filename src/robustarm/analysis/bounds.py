@@ -15,8 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robustarm.models.base import Array, Model, bias_forces, christoffel_symbols
+from robustarm.models.base import Model, bias_forces, christoffel_symbols
 from robustarm.trajectories import Trajectory
+from robustarm.types import Array
 
 MAX_SAMPLES = 20_000
 _DIRECTIONS = 72  # unit velocity directions per plane (5°) for the norms of C(q, ·)

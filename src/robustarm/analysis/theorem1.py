@@ -9,7 +9,7 @@ from scipy.integrate import quad
 
 from robustarm.analysis.bounds import MismatchBounds
 from robustarm.control.gains import Gain, gain_bounds
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 
 @dataclass(frozen=True)

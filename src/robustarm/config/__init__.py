@@ -4,8 +4,8 @@ The schema is the dataclasses of :mod:`.schema`; :func:`parse_section` reads a T
 them and names the key, the value and what was expected when something is wrong
 (:class:`ConfigError`).
 Numbers may be written as arithmetic expressions in strings (``"pi/4"``), read by
-:func:`robustarm.expressions.parse_number`. Objects are built from a validated config in
-:mod:`robustarm.build`.
+:func:`robustarm.config.expressions.parse_number`. Objects are built from a validated config in
+:mod:`robustarm.config.builders`.
 
 The package's parts: :mod:`.schema` (the dataclasses), :mod:`.reader` (tables into them),
 :mod:`.files` (files, overrides, dumps) and :mod:`.errors`.

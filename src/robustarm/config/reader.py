@@ -11,7 +11,7 @@ import typing
 from typing import Any, Literal, Union
 
 from robustarm.config.errors import ConfigError
-from robustarm.expressions import ExpressionError, parse_number
+from robustarm.config.expressions import ExpressionError, parse_number
 
 
 def _describe(annotation: Any) -> str:

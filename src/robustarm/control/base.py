@@ -10,10 +10,10 @@ without knowing the controller. ``plant_acceleration`` is a privileged signal: t
 q̈ at the current sample as a function of the torque applied, ``tau -> ddq``. Only controllers
 with ``needs_plant_acceleration = True`` receive it; no real controller could.
 
-Each law's arithmetic is a :func:`~robustarm.fast.ops.kernel` (a plain function of arrays that
+Each law's arithmetic is a :func:`~robustarm.kernels.kernel` (a plain function of arrays that
 writes its outputs into arrays) which the law's object calls and the compiled loop compiles, so
 there is one implementation of every law. Where a kernel needs the model or the plant it calls a
-:func:`~robustarm.fast.ops.boundary` below: here they call the objects, and the compiled engine
+:func:`~robustarm.kernels.boundary` below: here they call the objects, and the compiled engine
 substitutes versions over packed parameters.
 """
 
@@ -25,9 +25,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from robustarm.fast.ops import add_into, boundary, kernel, matvec_add_into, matvec_into, sub_into
-from robustarm.models.base import Array, Model, bias_forces
+from robustarm.kernels import add_into, boundary, kernel, matvec_add_into, matvec_into, sub_into
+from robustarm.models.base import Model, bias_forces
 from robustarm.trajectories import Reference
+from robustarm.types import Array
 
 PlantAcceleration = Callable[[Array], Array]
 

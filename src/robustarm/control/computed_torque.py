@@ -14,9 +14,10 @@ from robustarm.control.base import (
     outer_loop_into,
     tracking_error_into,
 )
-from robustarm.fast.ops import kernel
-from robustarm.models.base import Array, Model
+from robustarm.kernels import kernel
+from robustarm.models.base import Model
 from robustarm.trajectories import Reference
+from robustarm.types import Array
 
 
 @kernel

@@ -4,7 +4,7 @@ A gain is called as ``K(e, de) -> (n, n)`` with e = q̃ and de = q̃̇ of shape 
 may vary with the errors; its off-diagonal part is constant and symmetric (eq. 3.54).
 ``diagonal_range(e_max, de_max)`` gives the smallest and largest diagonal entries over
 |q̃_i| ≤ e_max, |q̃̇_i| ≤ de_max, which the stability conditions of Theorem 1 need. The
-diagonal entries are elementwise kernels (:mod:`robustarm.fast.ops`) the compiled loop runs too.
+diagonal entries are elementwise kernels (:mod:`robustarm.kernels`) the compiled loop runs too.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from robustarm.fast.ops import boundary, kernel
-from robustarm.models.base import Array
+from robustarm.kernels import boundary, kernel
+from robustarm.types import Array
 
 
 class Gain(Protocol):

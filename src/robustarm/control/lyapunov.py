@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 
 def error_system(Kp: Array, Kd: Array) -> tuple[Array, Array]:

@@ -7,8 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from robustarm.control.base import PlantAcceleration, as_gain_matrix
-from robustarm.models.base import Array, Model
+from robustarm.models.base import Model
 from robustarm.trajectories import Reference
+from robustarm.types import Array
 
 
 @dataclass(frozen=True)

@@ -23,9 +23,10 @@ from robustarm.control.gains import (
     NonlinearProportionalGain,
     gain_into,
 )
-from robustarm.fast.ops import add_into, kernel, matvec_add_into, matvec_into
-from robustarm.models.base import Array, Model
+from robustarm.kernels import add_into, kernel, matvec_add_into, matvec_into
+from robustarm.models.base import Model
 from robustarm.trajectories import Reference
+from robustarm.types import Array
 
 
 @kernel

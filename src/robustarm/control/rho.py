@@ -3,7 +3,7 @@
 Each law is an object with ``initial() -> ρ(0)`` and
 ``update(ρ, *, xi_norm, z_norm, K_norm, Vdot, dt) -> ρ`` called once per control sample
 (xi_norm = ‖ξ‖, z_norm = ‖z‖ with z = DᵀQξ). The update arithmetic is a kernel
-(:mod:`robustarm.fast.ops`) that the compiled loop runs too. :class:`AdaptiveRho` carries the
+(:mod:`robustarm.kernels`) that the compiled loop runs too. :class:`AdaptiveRho` carries the
 standard robust-adaptive modifications (dead zone, leakage, projection) as options; see
 docs/rho_laws.md.
 """
@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from robustarm.fast.ops import boundary, kernel
+from robustarm.kernels import boundary, kernel
 
 
 class RhoLaw(Protocol):

@@ -23,7 +23,7 @@ from robustarm.control.base import (
 )
 from robustarm.control.lyapunov import lyapunov_matrix
 from robustarm.control.rho import RhoLaw, rho_update
-from robustarm.fast.ops import (
+from robustarm.kernels import (
     add_into,
     dot,
     fill_into,
@@ -33,8 +33,9 @@ from robustarm.fast.ops import (
     scale_into,
     sub_into,
 )
-from robustarm.models.base import Array, Model
+from robustarm.models.base import Model
 from robustarm.trajectories import Reference
+from robustarm.types import Array
 
 VdotSource = Literal["plant_acceleration", "difference", "filtered_difference"]
 VDOT_SOURCES: tuple[VdotSource, ...] = ("plant_acceleration", "difference", "filtered_difference")

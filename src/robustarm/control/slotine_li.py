@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import PlantAcceleration, as_gain_matrix
-from robustarm.models.base import Array
 from robustarm.trajectories import Reference
+from robustarm.types import Array
 
 Regressor = Callable[[Array, Array, Array], Array]
 

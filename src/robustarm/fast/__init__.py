@@ -3,7 +3,7 @@
 :func:`robustarm.simulate.simulate` dispatches here by itself (``engine="auto"``) when the
 plant's model and the controller have compiled implementations; :func:`simulate_batch` runs a
 batch of perturbed plants in parallel. How one implementation of each model and law serves both
-the NumPy objects and the compiled loop: :mod:`robustarm.fast.ops`. numba is imported only when
+the NumPy objects and the compiled loop: :mod:`robustarm.kernels`. numba is imported only when
 a compiled run is first asked for.
 """
 

@@ -11,10 +11,11 @@ from robustarm.control.base import Controller
 from robustarm.fast.engine import divergence_message, sample_references, unpack_signals
 from robustarm.fast.packing import OK, ROBUST, TREE, compiled_module, prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE, finish_running_metrics
-from robustarm.models.base import Array
+from robustarm.options import check_options
 from robustarm.plant import Plant
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
+from robustarm.types import Array
 
 # -- batches -----------------------------------------------------------------------------------
 
@@ -112,8 +113,6 @@ def simulate_batch(
     keep_series : False keeps metrics only. threads : numba threads (default: all cores).
     Each run equals :func:`~robustarm.simulate.simulate` of the same plant and controller.
     """
-    from robustarm.simulate import check_options
-
     steps = check_options(t_final, dt_control, substeps, divergence_bound)
     if int(log_every) != log_every or log_every < 1:
         raise ValueError(f"log_every = {log_every!r}: expected an integer >= 1")

@@ -1,7 +1,7 @@
 """The compiled closed loop: numba compiles the models' and laws' own kernels into one loop.
 
 Importing this module imports numba and registers with it every function marked in
-:mod:`robustarm.fast.ops`: each :func:`~robustarm.fast.ops.kernel` is compiled from its own
+:mod:`robustarm.kernels`: each :func:`~robustarm.kernels.kernel` is compiled from its own
 body (``register_jitable``), each primitive from its loop, and each boundary is given the
 implementation below, which works on *packed* objects instead of Python objects:
 
@@ -35,13 +35,14 @@ from numba.extending import overload, register_jitable
 
 import robustarm.control
 import robustarm.integrators  # noqa: F401
+from robustarm import kernels as ops
 from robustarm.control import base as control_base
 from robustarm.control import gains as control_gains
 from robustarm.control import rho as control_rho
 from robustarm.control.computed_torque import computed_torque_law
 from robustarm.control.pd_plus import pd_plus_law
 from robustarm.control.robust import robust_law
-from robustarm.fast import ops, rigid_body
+from robustarm.fast import rigid_body
 from robustarm.integrators import rk4_combine, rk4_stage
 from robustarm.metrics import (
     ACC_EFFORT,
@@ -55,8 +56,7 @@ from robustarm.metrics import (
     ACC_SUM_SQ,
     ACC_TV,
 )
-from robustarm.models import scara_closed_form as scara
-from robustarm.models import two_link
+from robustarm.models.closed_form import scara, two_link
 
 # Model kinds, controller kinds, ρ laws and gains of the packed objects.
 TWO_LINK, SCARA, TREE = 0, 1, 2

@@ -24,10 +24,10 @@ from robustarm.fast.packing import (
     prepare,
 )
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE
-from robustarm.models.base import Array
 from robustarm.plant import Plant
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
+from robustarm.types import Array
 
 # -- one run -----------------------------------------------------------------------------------
 

@@ -2,8 +2,8 @@
 
 A plant and a controller are *supported* when every part has a packed form the compiled loop
 knows (:mod:`robustarm.fast.compiled`): closed-form models (:class:`~robustarm.models.TwoLinkArm`,
-:class:`~robustarm.models.scara_closed_form.ScaraArm`) and Pinocchio trees of revolute and prismatic
-joints (:class:`~robustarm.models.pinocchio_model.PinocchioModel`, :mod:`robustarm.fast.rigid_body`)
+:class:`~robustarm.models.closed_form.scara.ScaraArm`) and Pinocchio trees of revolute and prismatic
+joints (:class:`~robustarm.models.tree.model.PinocchioModel`, :mod:`robustarm.fast.rigid_body`)
 with their friction, and the controllers
 :class:`~robustarm.control.ComputedTorque`,
 :class:`~robustarm.control.RobustInverseDynamics` (the three ρ laws with all their options, any
@@ -21,8 +21,9 @@ from typing import Any, Literal
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.models.base import Array, Model
+from robustarm.models.base import Model
 from robustarm.plant import Plant
+from robustarm.types import Array
 
 Engine = Literal["auto", "compiled", "reference"]
 ENGINES: tuple[Engine, ...] = ("auto", "compiled", "reference")
@@ -75,8 +76,8 @@ def _friction_arrays(model: Any, n: int) -> tuple[Array, Array]:
 
 def pack_model(model: Model) -> PackedModel | str:
     """The packed model, or why it has none."""
-    from robustarm.models.scara_closed_form import ScaraArm
-    from robustarm.models.two_link import TwoLinkArm
+    from robustarm.models.closed_form.scara import ScaraArm
+    from robustarm.models.closed_form.two_link import TwoLinkArm
 
     kind: int
     if type(model) is TwoLinkArm:
@@ -85,7 +86,7 @@ def pack_model(model: Model) -> PackedModel | str:
         kind, theta = SCARA, model.theta
     elif type(model).__name__ == "PinocchioModel":
         from robustarm.fast.tree_pack import pack_tree
-        from robustarm.models.pinocchio_model import PinocchioModel
+        from robustarm.models.tree.model import PinocchioModel
 
         if type(model) is not PinocchioModel:
             return f"no compiled form of the model {type(model).__name__}"

@@ -6,7 +6,7 @@ the Christoffel-form Coriolis matrix, over a tree of revolute and prismatic join
 :func:`robustarm.fast.tree_pack.pack_tree` into one flat float64 array ``theta`` (its layout is
 described there). They compute what Pinocchio's ``rnea``, ``crba``, ``nonLinearEffects``,
 ``aba``, ``computeGeneralizedGravity`` and ``computeCoriolisMatrix`` compute, in Pinocchio's
-conventions, so that a :class:`~robustarm.models.pinocchio_model.PinocchioModel` runs in the
+conventions, so that a :class:`~robustarm.models.tree.model.PinocchioModel` runs in the
 compiled loop with the dynamics its reference path gets from Pinocchio (equal to rounding).
 
 Conventions (Pinocchio's): a spatial motion is ``(linear, angular)``, a force ``(force,
@@ -17,7 +17,7 @@ inertias are kept as ``(m, h, I)``: mass, first moment h = m·c and the rotation
 the frame's origin (xx, xy, xz, yy, yz, zz), so that sums and frame changes need no division
 (a massless body is fine). The world's acceleration is −g (Pinocchio's trick for gravity).
 
-Every function is a :func:`~robustarm.fast.ops.kernel`: plain Python that numba compiles into the
+Every function is a :func:`~robustarm.kernels.kernel`: plain Python that numba compiles into the
 loop (the reference path never runs them: it calls Pinocchio). They allocate nothing; per-body
 quantities live in ``work``, at least (:data:`WORK_ROWS`, n): column i holds body i's, one row
 per component (the ``W_*`` rows of :mod:`robustarm.fast.spatial`), so the compiled loop's own
@@ -28,7 +28,6 @@ from __future__ import annotations
 
 from typing import Any
 
-from robustarm.fast.ops import kernel
 from robustarm.fast.rigid_body_coriolis import coriolis_into
 from robustarm.fast.spatial import (
     H_ARMATURE,
@@ -61,6 +60,7 @@ from robustarm.fast.spatial import (
     rotate_symmetric,
     work_array,
 )
+from robustarm.kernels import kernel
 
 __all__ = [
     "WORK_ROWS",

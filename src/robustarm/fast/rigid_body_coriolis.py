@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from typing import Any
 
-from robustarm.fast.ops import kernel
 from robustarm.fast.spatial import (
     H_INERTIA,
     H_N,
@@ -28,6 +27,7 @@ from robustarm.fast.spatial import (
     joint_axis,
     joint_placement_into,
 )
+from robustarm.kernels import kernel
 
 
 @kernel

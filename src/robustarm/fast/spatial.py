@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.fast.ops import kernel
+from robustarm.kernels import kernel
 
 # The header of theta: where its sections start (see robustarm.fast.tree_pack).
 H_N, H_PARENT, H_TYPE, H_AXIS, H_ROTATION, H_TRANSLATION = 0, 1, 2, 3, 4, 5

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robustarm.hardware._checks import check_sizes, per_joint
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 
 @dataclass(frozen=True)

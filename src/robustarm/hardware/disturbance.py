@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robustarm.hardware._checks import check_sizes
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 _LISTS = ("constant", "amplitude", "omega", "phase", "step")
 

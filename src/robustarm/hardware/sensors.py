@@ -14,7 +14,7 @@ from typing import Literal
 import numpy as np
 
 from robustarm.hardware._checks import check_sizes, per_joint
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 Velocity = Literal["measured", "difference"]
 VELOCITIES: tuple[Velocity, ...] = ("measured", "difference")

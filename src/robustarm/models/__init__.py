@@ -10,11 +10,11 @@ from robustarm.models.base import (
     mass_matrix_rate,
     total_energy,
 )
+from robustarm.models.closed_form.two_link import TwoLinkArm, TwoLinkParams
 from robustarm.models.friction import Friction
 from robustarm.models.lagrange import LagrangianChain
+from robustarm.models.lagrange.serial_chain import DHJoint, Link, Rotor, SerialChain
 from robustarm.models.robots import builtin_robots, load_robot
-from robustarm.models.serial_chain import DHJoint, Link, Rotor, SerialChain
-from robustarm.models.two_link import TwoLinkArm, TwoLinkParams
 
 __all__ = [
     "DHJoint",

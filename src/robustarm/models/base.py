@@ -12,12 +12,11 @@ of :class:`Model`, so one code path serves one run and a batch of runs.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import NDArray
 
-Array = NDArray[np.floating[Any]]
+from robustarm.types import Array
 
 
 @runtime_checkable

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 Regressor = Callable[[Array, Array, Array], Array]
 """Y(q, q̇, q̈) : (..., n, p), e.g. ``TwoLinkArm.regressor`` or ``LagrangianChain.regressor``."""

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robustarm.models.base import Array
+from robustarm.types import Array
 
 
 @dataclass(frozen=True)

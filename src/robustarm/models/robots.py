@@ -24,34 +24,34 @@ class RobotInfo:
 
 
 def _two_link() -> Model:
-    from robustarm.models.two_link import TwoLinkArm
+    from robustarm.models.closed_form.two_link import TwoLinkArm
 
     return TwoLinkArm()
 
 
 def _two_link_pinocchio() -> Model:
-    from robustarm.models.two_link_tree import two_link_tree
+    from robustarm.models.tree.two_link import two_link_tree
 
     return two_link_tree()
 
 
 def _scara(wrong: bool = False) -> Model:
-    from robustarm.models.scara import REAL, WRONG
-    from robustarm.models.scara_closed_form import ScaraArm, params_from_geometry
+    from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
+    from robustarm.models.scara_geometry import REAL, WRONG
 
     return ScaraArm(params_from_geometry(WRONG if wrong else REAL))
 
 
 def _scara_pinocchio(wrong: bool = False) -> Model:
-    from robustarm.models.scara import REAL, WRONG
-    from robustarm.models.scara_tree import scara_tree
+    from robustarm.models.scara_geometry import REAL, WRONG
+    from robustarm.models.tree.scara import scara_tree
 
     return scara_tree(WRONG if wrong else REAL)
 
 
 def _two_link_lagrange() -> Model:
+    from robustarm.models.closed_form.two_link import TwoLinkParams
     from robustarm.models.lagrange import LagrangianChain
-    from robustarm.models.two_link import TwoLinkParams
 
     return LagrangianChain.two_link(TwoLinkParams())
 
@@ -71,7 +71,7 @@ def _example_robot_urdf(relative: str) -> str:
 
 
 def _panda() -> Model:
-    from robustarm.models.pinocchio_build import from_urdf
+    from robustarm.models.tree.build import from_urdf
 
     return from_urdf(
         _example_robot_urdf("panda_description/urdf/panda.urdf"),
@@ -81,7 +81,7 @@ def _panda() -> Model:
 
 
 def _ur5() -> Model:
-    from robustarm.models.pinocchio_build import from_urdf
+    from robustarm.models.tree.build import from_urdf
 
     return from_urdf(_example_robot_urdf("ur_description/urdf/ur5_robot.urdf"), tip_frame="tool0")
 

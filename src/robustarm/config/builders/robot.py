@@ -1,0 +1,202 @@
+"""Build the plant's model and the controller's model from the [plant] and [model] tables.
+
+A robot is a built-in one (:func:`robustarm.models.robots.builtin_robots`) or a URDF file.
+Closed-form robots (those with a frozen ``params`` dataclass) take parameter overrides; rigid-
+body trees take scale/offset/replace changes (:mod:`robustarm.models.tree.wrong_copy`). The payload
+is set last, through each model's ``with_payload(mass)``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from robustarm.config import (
+    ChainConfig,
+    ConfigError,
+    ExperimentConfig,
+    FrictionConfig,
+    TreeChangeConfig,
+)
+from robustarm.models.base import Model
+from robustarm.models.friction import Friction
+from robustarm.models.robots import builtin_robots, load_robot
+
+# The parameter a closed form's with_payload() sets; the config says it once, as `payload`.
+PAYLOAD_FIELD = "m_p"
+
+
+def _friction(config: FrictionConfig, path: str) -> Friction:
+    try:
+        return Friction(viscous=config.viscous, coulomb=config.coulomb)
+    except ValueError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def _chain(config: ChainConfig) -> Model:
+    """A programmatic chain from its config, as a Pinocchio tree."""
+    from robustarm.models.bodies import Placement, RigidBody
+    from robustarm.models.tree.build import from_chain
+    from robustarm.models.tree.chain import Chain, ChainJoint
+
+    def inertia(values: Any) -> Any:
+        matrix = np.asarray(values, dtype=float)
+        return tuple(map(tuple, np.diag(matrix) if matrix.ndim == 1 else matrix))
+
+    def vector3(values: tuple[float, ...]) -> Any:
+        # Length 3 is checked by the constructors, with a message naming the quantity.
+        return tuple(values)
+
+    try:
+        joints = tuple(
+            ChainJoint(
+                name=j.name,
+                kind=j.kind,
+                axis=vector3(j.axis),
+                placement=Placement(vector3(j.xyz), vector3(j.rpy)),
+                bodies=tuple(
+                    RigidBody(b.mass, vector3(b.com), inertia(b.inertia)) for b in j.bodies
+                ),
+                rotor_inertia=j.rotor_inertia,
+                gear_ratio=j.gear_ratio,
+            )
+            for j in config.joints
+        )
+        tip = Placement(vector3(config.tip_xyz))
+        return from_chain(Chain(joints, vector3(config.gravity), tip))
+    except ValueError as exc:
+        raise ConfigError(f"plant.chain: {exc}") from None
+
+
+def _load(robot: str, urdf: str | None, locked: tuple[str, ...], tip: str, path: str) -> Model:
+    if urdf is not None:
+        from robustarm.models.tree.build import from_urdf
+
+        try:
+            return from_urdf(urdf, locked_joints=locked, tip_frame=tip)
+        except ValueError as exc:  # RobotDescriptionError names the file
+            raise ConfigError(f"{path}.urdf: {exc}") from None
+    if robot not in builtin_robots():
+        raise ConfigError(
+            f"{path}.robot = {robot!r}: expected a built-in robot ({', '.join(builtin_robots())})"
+            " or a urdf file"
+        )
+    return load_robot(robot)
+
+
+def _with_params(model: Model, changes: dict[str, float], path: str, robot: str) -> Model:
+    if not changes:
+        return model
+    params = getattr(model, "params", None)
+    if params is None or not dataclasses.is_dataclass(params):
+        raise ConfigError(
+            f"{path}: the robot {robot!r} is a rigid-body tree without closed-form parameters; "
+            "change it with [[model.changes]]"
+        )
+    names = {f.name for f in dataclasses.fields(params)} - {PAYLOAD_FIELD}
+    for key in changes:
+        if key == PAYLOAD_FIELD:
+            raise ConfigError(f"{path}.{key}: set the payload with plant.payload / model.payload")
+        if key not in names:
+            raise ConfigError(
+                f"{path}.{key}: unknown parameter of the {robot} robot; expected one of "
+                + ", ".join(sorted(names))
+            )
+    try:
+        return dataclasses.replace(model, params=dataclasses.replace(params, **changes))  # type: ignore[type-var]
+    except ValueError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def _midpoints(model: Model, explicit: dict[str, float]) -> Model:
+    """Every centre of mass at the middle of its link: l_i = a_i / 2 (the two-link's reading)."""
+    params: Any = getattr(model, "params", None)
+    if params is None:
+        raise ConfigError("model.com = 'midpoint' needs a closed-form robot with a_i and l_i")
+    names = {f.name for f in dataclasses.fields(params)}
+    pairs = {f"l{name[1:]}": name for name in names if name[:1] == "a" and f"l{name[1:]}" in names}
+    clash = sorted(set(explicit) & set(pairs))
+    if clash:
+        raise ConfigError(
+            f"model.params.{clash[0]}: cannot be set together with model.com = 'midpoint' "
+            "(which sets every l_i = a_i / 2)"
+        )
+    halves = {l_name: getattr(params, a_name) / 2 for l_name, a_name in pairs.items()}
+    return dataclasses.replace(model, params=dataclasses.replace(params, **halves))  # type: ignore[type-var]
+
+
+def _with_changes(model: Model, changes: tuple[TreeChangeConfig, ...]) -> Model:
+    if not changes:
+        return model
+    from robustarm.models.tree.model import PinocchioModel
+    from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy
+
+    if not isinstance(model, PinocchioModel):
+        raise ConfigError("model.changes: applies to rigid-body trees; use model.params here")
+    expanded = []
+    for i, change in enumerate(changes):
+        targets = model.joint_names if change.target == "*" else (change.target,)
+        for target in targets:
+            try:
+                expanded.append(
+                    ParameterChange(target, change.quantity, change.operation, change.value)
+                )
+            except ValueError as exc:
+                raise ConfigError(f"model.changes[{i}]: {exc}") from None
+    try:
+        return wrong_copy(model, expanded)
+    except ValueError as exc:
+        raise ConfigError(f"model.changes: {exc}") from None
+
+
+def _with_payload(model: Model, mass: float, path: str) -> Model:
+    if mass < 0:
+        raise ConfigError(f"{path} = {mass!r}: expected a mass >= 0 [kg]")
+    attach = getattr(model, "with_payload", None)
+    if attach is None:
+        if mass == 0:
+            return model
+        raise ConfigError(f"{path}: this robot's model does not support a tip payload")
+    return attach(mass)
+
+
+def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
+    """The plant's true model and the controller's (possibly wrong) model."""
+    plant, model, _ = build_model_set(config)
+    return plant, model
+
+
+def build_model_set(config: ExperimentConfig) -> tuple[Model, Model, Model | None]:
+    """The plant's model, the controller's model, and the plant's model after
+    ``[plant.payload_change]`` (None without one): the same arm with the new payload."""
+    p, m = config.plant, config.model
+    if p.chain is not None:
+        plant = _chain(p.chain)
+    else:
+        plant = _load(p.robot, p.urdf, p.locked_joints, p.tip_frame, "plant")
+    plant = _with_params(plant, p.params, "plant.params", p.robot)
+    if m.robot is None or m.robot == p.robot:
+        model = plant  # the plant's parameters, then the model's differences
+    else:
+        model = _load(m.robot, None, (), "", "model")
+    model = _with_params(model, m.params, "model.params", m.robot or p.robot)
+    if m.com == "midpoint":
+        model = _midpoints(model, m.params)
+    model = _with_changes(model, m.changes)
+    try:
+        plant = dataclasses.replace(plant, joint_friction=_friction(p.friction, "plant.friction"))  # type: ignore[type-var]
+        model = dataclasses.replace(model, joint_friction=_friction(m.friction, "model.friction"))  # type: ignore[type-var]
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    bare = plant  # without a payload: a tree's with_payload() adds to the one it carries
+    plant = _with_payload(plant, p.payload, "plant.payload")
+    model = _with_payload(model, p.payload if m.payload is None else m.payload, "model.payload")
+    if model.n != plant.n:
+        raise ConfigError(f"model.robot: has {model.n} joints, the plant {plant.n}")
+    change = p.payload_change
+    after = None
+    if change is not None:
+        after = _with_payload(bare, change.payload, "plant.payload_change.payload")
+    return plant, model, after

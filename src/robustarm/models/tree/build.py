@@ -1,0 +1,112 @@
+"""Build :class:`~robustarm.models.tree.model.PinocchioModel` trees from a URDF file, a
+URDF string or a programmatic :class:`~robustarm.models.tree.chain.Chain`."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from robustarm.models.bodies import Vector3
+from robustarm.models.friction import Friction
+from robustarm.models.tree.chain import Chain, ChainJoint
+from robustarm.models.tree.convert import se3, spatial_inertia
+from robustarm.models.tree.errors import RobotDescriptionError
+from robustarm.models.tree.model import PinocchioModel
+
+URDF_STRING = "<URDF string>"
+
+
+def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
+    """Parse a URDF file path or an XML string; return the tree and the name to report."""
+    text = os.fspath(source)
+    if isinstance(source, str) and text.lstrip().startswith("<"):
+        try:
+            return pin.buildModelFromXML(text), URDF_STRING
+        except (ValueError, RuntimeError) as error:
+            raise RobotDescriptionError(
+                f"{URDF_STRING}: not a valid URDF model ({error})"
+            ) from None
+    path = Path(text)
+    if not path.is_file():
+        raise RobotDescriptionError(f"{path}: URDF file not found")
+    try:
+        return pin.buildModelFromUrdf(str(path)), str(path)
+    except (ValueError, RuntimeError) as error:
+        raise RobotDescriptionError(f"{path}: not a valid URDF model ({error})") from None
+
+
+def from_urdf(
+    source: str | os.PathLike[str],
+    *,
+    locked_joints: Sequence[str] = (),
+    gravity: Vector3 = (0.0, 0.0, -9.81),
+    joint_friction: Friction | None = None,
+    tip_frame: str = "",
+) -> PinocchioModel:
+    """A tree from a URDF file (a path) or a URDF document (a string starting with ``<``).
+
+    locked_joints : joints frozen at q = 0 and removed (``pinocchio.buildReducedModel``), e.g. a
+    gripper's fingers; gravity : g_0 in the world frame [m/s²]; tip_frame : see
+    :class:`PinocchioModel`. Raises :class:`RobotDescriptionError` naming the file for a missing
+    or malformed file, an unknown locked joint or an unsupported joint type.
+    """
+    tree, origin = _parse_urdf(source)
+    if locked_joints:
+        unknown = [name for name in locked_joints if not tree.existJointName(name)]
+        if unknown:
+            raise RobotDescriptionError(f"{origin}: no joints named {unknown} to lock")
+        ids = [tree.getJointId(name) for name in locked_joints]
+        tree = pin.buildReducedModel(tree, ids, pin.neutral(tree))
+    tree.gravity = pin.Motion(np.array(gravity, dtype=float), np.zeros(3))
+    try:
+        return PinocchioModel(tree, joint_friction or Friction(), tip_frame)
+    except RobotDescriptionError as error:
+        raise RobotDescriptionError(f"{origin}: {error}") from None
+
+
+def _joint_model(joint: ChainJoint) -> Any:
+    axis = np.array(joint.axis)
+    # The axis-aligned joint types are cheaper in Pinocchio than the general ones.
+    aligned = {
+        ("revolute", 0): pin.JointModelRX,
+        ("revolute", 1): pin.JointModelRY,
+        ("revolute", 2): pin.JointModelRZ,
+        ("prismatic", 0): pin.JointModelPX,
+        ("prismatic", 1): pin.JointModelPY,
+        ("prismatic", 2): pin.JointModelPZ,
+    }
+    for k in range(3):
+        if axis[k] == 1.0:
+            return aligned[(joint.kind, k)]()
+    if joint.kind == "revolute":
+        return pin.JointModelRevoluteUnaligned(axis)
+    return pin.JointModelPrismaticUnaligned(axis)
+
+
+def from_chain(chain: Chain, *, joint_friction: Friction | None = None) -> PinocchioModel:
+    """A tree from a serial :class:`Chain`; its frames are the joints, one body frame
+    ``"<joint>_link"`` per joint and ``"tip"`` (the tip frame)."""
+    tree = pin.Model()
+    tree.name = "chain"
+    parent, frame = 0, 0
+    rotor_inertia, gear_ratio = [], []
+    for joint in chain.joints:
+        parent = tree.addJoint(parent, _joint_model(joint), se3(joint.placement), joint.name)
+        frame = tree.addJointFrame(parent, frame)
+        for body in joint.bodies:
+            tree.appendBodyToJoint(parent, spatial_inertia(body), pin.SE3.Identity())
+        frame = tree.addBodyFrame(f"{joint.name}_link", parent, pin.SE3.Identity(), frame)
+        rotor_inertia.append(joint.rotor_inertia)
+        gear_ratio.append(joint.gear_ratio)
+    tree.addFrame(pin.Frame("tip", parent, frame, se3(chain.tip), pin.FrameType.OP_FRAME))
+    # Pinocchio's dynamics read only the armature; the rotor data is kept for the record.
+    tree.rotorInertia = np.array(rotor_inertia)
+    tree.rotorGearRatio = np.array(gear_ratio)
+    tree.armature = tree.rotorInertia * tree.rotorGearRatio**2
+    tree.gravity = pin.Motion(np.array(chain.gravity), np.zeros(3))
+    return PinocchioModel(tree, joint_friction or Friction(), "tip")

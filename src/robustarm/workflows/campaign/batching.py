@@ -1,0 +1,152 @@
+"""A chunk's runs as few compiled batches: group the runs that differ only in their arms.
+
+A campaign's runs mostly share a controller design and differ in the sampled plant (or the
+controller's model) parameters. Such runs are one :func:`~robustarm.fast.simulate_batch` call:
+the parameters become rows of ``plant_params`` / ``model_params`` and the metrics are computed
+while the runs go, with no series stored. Closed-form arms and Pinocchio trees batch alike;
+runs that the compiled engine cannot run (the baselines, sensors, a delay, actuator limits, a
+disturbance, a payload change) go through :func:`robustarm.simulate.simulate` one by one.
+
+A key includes the packed parameters' length, so trees of different sizes never share a batch.
+
+Determinism: a batch runs every member through the same compiled single-run loop, so a run's
+row does not depend on which other runs shared its chunk (tested: identical tables for chunk
+sizes 1 and many). The rows of the two paths differ in one documented way: for a run that
+diverged, the batch's late-window metrics are NaN (the late window is the last part of the
+*planned* run), where :meth:`Result.metrics` takes the last part of what was run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Sequence
+from typing import Any
+
+import numpy as np
+
+from robustarm.config.builders import Experiment
+from robustarm.fast.batch import simulate_batch
+from robustarm.fast.packing import PackedController, PackedModel, prepare
+from robustarm.simulate import simulate
+
+Metrics = dict[str, Any]
+
+
+def _bytes(*arrays: Any) -> tuple[bytes, ...]:
+    return tuple(np.ascontiguousarray(a, dtype=float).tobytes() for a in arrays)
+
+
+def _packed(experiment: Experiment) -> tuple[PackedModel, PackedController] | None:
+    """The compiled loop's plant and controller, or None where the run needs the reference
+    loop (sensors and the computation delay are simulate options the batch path lacks)."""
+    options = experiment.options
+    sensors = options.get("sensors")
+    if (sensors is not None and sensors.active) or options.get("delay_samples", 0):
+        return None
+    packed = prepare(experiment.plant, experiment.controller)
+    return None if isinstance(packed, str) else packed
+
+
+Packed = tuple[PackedModel, PackedController]
+
+
+def batch_key(experiment: Experiment) -> Hashable | None:
+    """What a run shares with the runs it can be batched with, or None (no compiled form).
+
+    Everything the compiled loop takes except the two models' packed parameters and the
+    initial state, which are per-run rows of a batch.
+    """
+    return _key(experiment, _packed(experiment))
+
+
+def _key(experiment: Experiment, packed: Packed | None) -> Hashable | None:
+    if packed is None:
+        return None
+    plant, c = packed
+    options = experiment.options
+    return (
+        plant.kind,
+        plant.theta.shape,
+        c.model.theta.shape,
+        _bytes(plant.fv, plant.fs),
+        c.kind,
+        c.model.kind,
+        _bytes(c.model.fv, c.model.fs, c.Kp, c.Kd, c.Q, c.params),
+        c.rho_law[0],
+        _bytes(c.rho_law[1]),
+        tuple((g[0], *_bytes(g[1], g[2])) for g in (c.kp_gain, c.kd_gain)),
+        # The references are computed from the trajectory's config (a frozen dataclass).
+        repr(experiment.config.trajectory),
+        tuple(
+            (name, options[name])
+            for name in ("t_final", "dt_control", "substeps", "divergence_bound")
+        ),
+    )
+
+
+def _initial(experiments: Sequence[Experiment], name: str, n: int) -> np.ndarray:
+    rows = [e.options[name] for e in experiments]
+    return np.stack([np.zeros(n) if r is None else np.asarray(r, dtype=float) for r in rows])
+
+
+def _batch_metrics(
+    experiments: Sequence[Experiment], packed: Sequence[Packed], *, threads: int
+) -> list[Metrics]:
+    """One simulate_batch call for runs with one batch_key; their metrics, in order."""
+    first = experiments[0]
+    # The packed parameters: a closed form's theta, or a packed Pinocchio tree.
+    plant_rows = np.stack([plant.theta for plant, _ in packed])
+    model_rows = np.stack([controller.model.theta for _, controller in packed])
+    n = first.plant.n
+    options = first.options
+    batch = simulate_batch(
+        first.plant,
+        first.controller,
+        first.trajectory,
+        t_final=options["t_final"],
+        dt_control=options["dt_control"],
+        substeps=options["substeps"],
+        divergence_bound=options["divergence_bound"],
+        plant_params=plant_rows,
+        model_params=model_rows,
+        q0=_initial(experiments, "q0", n),
+        dq0=_initial(experiments, "dq0", n),
+        keep_series=False,
+        threads=threads,
+    )
+    out = []
+    for b in range(batch.size):
+        metrics: Metrics = {key: value[b] for key, value in batch.metrics.items()}
+        metrics["diverged"] = bool(batch.diverged[b])
+        metrics["message"] = batch.messages[b]
+        metrics["t_final"] = float(batch.samples[b] - 1) * batch.dt_control
+        out.append(metrics)
+    return out
+
+
+def chunk_metrics(experiments: Sequence[Experiment], *, threads: int = 1) -> list[Metrics]:
+    """The metrics of every experiment, in order: batched where the compiled engine can.
+
+    threads : numba threads per batch. A campaign's parallelism comes from its executor (one
+    worker process per core), so one thread per worker avoids oversubscribing the cores.
+    """
+    groups: dict[Hashable, list[tuple[int, Packed]]] = {}
+    alone: list[int] = []
+    for i, experiment in enumerate(experiments):
+        packed = _packed(experiment)  # once per run: the key and the batch rows both need it
+        key = _key(experiment, packed)
+        if key is None or packed is None:
+            alone.append(i)
+        else:
+            groups.setdefault(key, []).append((i, packed))
+    out: list[Metrics | None] = [None] * len(experiments)
+    for group in groups.values():
+        members = [i for i, _ in group]
+        rows = _batch_metrics(
+            [experiments[i] for i in members], [p for _, p in group], threads=threads
+        )
+        for i, metrics in zip(members, rows, strict=True):
+            out[i] = metrics
+    for i in alone:
+        e = experiments[i]
+        out[i] = simulate(e.plant, e.controller, e.trajectory, **e.options).metrics()
+    return [m for m in out if m is not None]

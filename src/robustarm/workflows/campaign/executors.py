@@ -1,0 +1,188 @@
+"""Where chunks run: all local cores (a process pool) or a Dask cluster, with retries.
+
+Both executors call ``task(campaign, chunk)`` for every chunk and report each chunk once:
+``on_done(chunk, rows)`` or, after ``retries`` more attempts, ``on_failed(chunk, attempts,
+error)``. Results come back to this process, which stores them, so workers need no shared
+file system.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import traceback
+from collections import deque
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from typing import Protocol
+
+from robustarm.config import ConfigError
+from robustarm.workflows.campaign.resolved import Campaign
+from robustarm.workflows.campaign.worker import Chunk, Row
+
+Task = Callable[[Campaign, Chunk], list[Row]]
+
+# Workers that die before finishing anything are not a chunk's fault: usually a script that
+# starts a campaign without the main guard, which every spawned worker re-runs.
+START_UP_DEATHS = (
+    "the worker processes died 3 times before finishing any chunk. A script that runs a "
+    'campaign must do so under `if __name__ == "__main__":` (the workers are spawned and import '
+    "the script); otherwise see the workers' errors above (out of memory?)"
+)
+OnDone = Callable[[Chunk, list[Row]], None]
+OnFailed = Callable[[Chunk, int, str], None]
+
+
+class Executor(Protocol):
+    """Runs chunks somewhere; see the module docstring."""
+
+    def run(
+        self,
+        task: Task,
+        campaign: Campaign,
+        chunks: Sequence[Chunk],
+        *,
+        retries: int,
+        on_done: OnDone,
+        on_failed: OnFailed,
+    ) -> None: ...
+
+
+def describe_error(exc: BaseException) -> str:
+    """The exception and, for one raised in a worker, the worker's traceback."""
+    text = "".join(traceback.format_exception_only(exc)).strip()
+    remote = exc.__cause__  # concurrent.futures attaches the worker's traceback here
+    if remote is not None:
+        text += "\n" + str(remote).strip()
+    return text
+
+
+@dataclass(frozen=True)
+class LocalExecutor:
+    """A pool of ``workers`` processes on this machine (default: every core).
+
+    Processes are started with "spawn": forking a parent that holds threads (tqdm's monitor,
+    a BLAS pool) can deadlock a child. A worker that dies breaks the pool; it is replaced and
+    the chunks that were running are retried, each charged one attempt (which of them killed
+    the worker cannot be known).
+    """
+
+    workers: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.workers is not None and self.workers < 1:
+            raise ConfigError(f"--workers {self.workers}: expected at least 1")
+
+    @property
+    def n_workers(self) -> int:
+        return self.workers or os.cpu_count() or 1
+
+    def _pool(self) -> ProcessPoolExecutor:
+        context = multiprocessing.get_context("spawn")
+        return ProcessPoolExecutor(self.n_workers, mp_context=context)
+
+    def run(
+        self,
+        task: Task,
+        campaign: Campaign,
+        chunks: Sequence[Chunk],
+        *,
+        retries: int,
+        on_done: OnDone,
+        on_failed: OnFailed,
+    ) -> None:
+        pending = deque(chunks)
+        attempts = dict.fromkeys(chunks, 0)
+        running: dict[Future[list[Row]], Chunk] = {}
+        pool = self._pool()
+        breaks = finished = 0
+
+        def retry_or_fail(chunk: Chunk, error: str) -> None:
+            attempts[chunk] += 1
+            if attempts[chunk] > retries:
+                on_failed(chunk, attempts[chunk], error)
+            else:
+                pending.appendleft(chunk)
+
+        try:
+            while pending or running:
+                # A bounded queue keeps memory flat for huge campaigns and lets a broken pool
+                # lose only the chunks that were actually in it.
+                while pending and len(running) < 2 * self.n_workers:
+                    chunk = pending.popleft()
+                    running[pool.submit(task, campaign, chunk)] = chunk
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                broken = False
+                for future in done:
+                    chunk = running.pop(future)
+                    try:
+                        rows = future.result()
+                    except BrokenProcessPool as exc:
+                        broken = True
+                        retry_or_fail(chunk, f"a worker process died ({exc})")
+                    except Exception as exc:
+                        finished += 1
+                        retry_or_fail(chunk, describe_error(exc))
+                    else:
+                        finished += 1
+                        on_done(chunk, rows)
+                if broken:
+                    breaks += 1
+                    if breaks >= 3 and not finished:
+                        raise RuntimeError(START_UP_DEATHS)
+                    for future, chunk in list(running.items()):
+                        future.cancel()
+                        retry_or_fail(chunk, "a worker process died")
+                    running.clear()
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    pool = self._pool()
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+@dataclass(frozen=True)
+class DaskExecutor:
+    """A Dask cluster at ``address`` (e.g. ``tcp://10.0.0.5:8786``; a dask-jobqueue SLURM
+    cluster's ``scheduler_address``).
+
+    Dask retries a chunk that raised (``retries=``) and reschedules the chunk of a worker that
+    died; a chunk whose workers keep dying fails with ``KilledWorker``. Workers need robustarm
+    installed (the same version).
+    """
+
+    address: str
+
+    def run(
+        self,
+        task: Task,
+        campaign: Campaign,
+        chunks: Sequence[Chunk],
+        *,
+        retries: int,
+        on_done: OnDone,
+        on_failed: OnFailed,
+    ) -> None:
+        try:
+            from distributed import Client, as_completed
+        except ImportError:
+            raise ConfigError('--cluster needs Dask: pip install "dask[distributed]"') from None
+        try:
+            client = Client(self.address, timeout="30s")
+        except (OSError, TimeoutError) as exc:
+            raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
+        with client:
+            # Sent once, not once per chunk.
+            shared = client.scatter(campaign, broadcast=True)
+            futures = {
+                client.submit(task, shared, chunk, retries=retries, pure=False): chunk
+                for chunk in chunks
+            }
+            for future in as_completed(futures):
+                chunk = futures.pop(future)
+                if future.status == "error":
+                    on_failed(chunk, retries + 1, describe_error(future.exception()))
+                else:
+                    on_done(chunk, future.result())
+                future.release()

@@ -1,0 +1,136 @@
+"""A resolved campaign: every grid point's full experiment table, ready to sample and run.
+
+This is what workers receive and what a campaign folder records (``campaign.json``, plain JSON,
+never a pickle), so a folder can be resumed, summarised and its runs re-simulated without the
+original campaign or base files. :meth:`Campaign.fingerprint` hashes everything that decides the
+results, so resuming from a different campaign is refused.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from robustarm.config import parse_section, to_table
+from robustarm.workflows.campaign.distributions import Distribution
+
+# The table's value for an axis: a number, a TOML literal for lists and tables, or None where
+# the axis belongs to another variant.
+Cell = float | str | None
+
+
+@dataclass(frozen=True)
+class GridPoint:
+    """One point of the grid.
+
+    values : (axis key, value) for the axes this point sets; columns : (axis key, cell) for
+    every axis of the campaign, as they appear in the results table; table : the raw experiment
+    table with every override but the sampled values applied; distributions : the campaign's,
+    with any swept field set.
+    """
+
+    index: int
+    variant: str
+    label: str
+    values: tuple[tuple[str, Any], ...]
+    columns: tuple[tuple[str, Cell], ...]
+    table: dict[str, Any]
+    distributions: tuple[Distribution, ...]
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A campaign ready to run: ``len(points) * samples`` runs; run ``i`` is sample
+    ``i % samples`` of point ``i // samples``. tolerance [rad]; source : the file's text."""
+
+    name: str
+    notes: str
+    samples: int
+    seed: int
+    chunk_size: int
+    tolerance: float
+    controller_model: Literal["nominal", "sampled"]
+    axes: tuple[str, ...]
+    points: tuple[GridPoint, ...]
+    source: str = ""
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.points) * self.samples
+
+    @property
+    def targets(self) -> tuple[str, ...]:
+        """The sampled keys, in the order of the file's distributions."""
+        return tuple(d.target for d in self.points[0].distributions) if self.points else ()
+
+    def results_part(self) -> dict[str, Any]:
+        """Everything that decides the results table (not chunking, tolerance or notes)."""
+        return {
+            "samples": self.samples,
+            "seed": self.seed,
+            "controller_model": self.controller_model,
+            "axes": list(self.axes),
+            "points": [_point_json(p) for p in self.points],
+        }
+
+    def fingerprint(self) -> str:
+        """SHA-256 of :meth:`results_part` as canonical JSON."""
+        text = json.dumps(self.results_part(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "notes": self.notes,
+            "chunk_size": self.chunk_size,
+            "tolerance": self.tolerance,
+            "source": self.source,
+            **self.results_part(),
+        }
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> Campaign:
+        return cls(
+            name=data["name"],
+            notes=data["notes"],
+            samples=int(data["samples"]),
+            seed=int(data["seed"]),
+            chunk_size=int(data["chunk_size"]),
+            tolerance=float(data["tolerance"]),
+            controller_model=data["controller_model"],
+            axes=tuple(data["axes"]),
+            points=tuple(_point_from_json(p) for p in data["points"]),
+            source=data.get("source", ""),
+        )
+
+
+@dataclass(frozen=True)
+class _Distributions:
+    items: tuple[Distribution, ...] = ()
+
+
+def _point_json(point: GridPoint) -> dict[str, Any]:
+    return {
+        "index": point.index,
+        "variant": point.variant,
+        "label": point.label,
+        "values": [[k, v] for k, v in point.values],
+        "columns": [[k, v] for k, v in point.columns],
+        "table": point.table,
+        "distributions": [to_table(d) for d in point.distributions],
+    }
+
+
+def _point_from_json(data: dict[str, Any]) -> GridPoint:
+    dists: _Distributions = parse_section(_Distributions, {"items": data["distributions"]})
+    return GridPoint(
+        index=int(data["index"]),
+        variant=data["variant"],
+        label=data["label"],
+        values=tuple((k, v) for k, v in data["values"]),
+        columns=tuple((k, v) for k, v in data["columns"]),
+        table=data["table"],
+        distributions=dists.items,
+    )
