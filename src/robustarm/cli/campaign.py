@@ -1,8 +1,8 @@
 """``robustarm campaign FILE --out DIR`` and ``robustarm campaign summary DIR``.
 
-Registered by :mod:`robustarm.cli` (``add_campaign_commands`` in its parser, ``cmd_campaign``
-in its dispatch). Handlers only parse arguments; the work is in :mod:`robustarm.workflows.campaign`.
-Bad input raises ConfigError, which the main command line turns into exit status 2.
+Registered by :mod:`robustarm.cli` through :func:`register`. Handlers only parse arguments;
+the work is in :mod:`robustarm.workflows.campaign`. Bad input raises ConfigError, which the
+main command line turns into exit status 2.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ run). The file format is described in robustarm.workflows.campaign.schema (pytho
 robustarm.workflows.campaign.schema)."""
 
 
-def add_campaign_commands(subparsers: Any) -> None:
+def register(subparsers: Any) -> None:
     """Add ``campaign`` to the ``robustarm`` sub-command parsers (argparse's subparsers)."""
     from robustarm.workflows.campaign.shipped import shipped_campaigns
 
@@ -67,6 +67,7 @@ def add_campaign_commands(subparsers: Any) -> None:
         'needs pip install "dask[distributed]"',
     )
     add_set_option(parser, "a key of the campaign file, e.g. --set samples=1250")
+    parser.set_defaults(handler=cmd_campaign)
     parser.add_argument("--csv", action="store_true", help="also write DIR/results.csv")
     parser.add_argument(
         "--tolerance",

@@ -1,19 +1,17 @@
 """The ``robustarm animate`` and ``robustarm report`` commands: arguments and handlers.
 
-:func:`add_view_commands` adds the subcommands to the ``robustarm`` parser; :data:`VIEW_COMMANDS`
-maps their names to handlers for :func:`robustarm.cli.main`, which turns a ConfigError into a
-message and exit status 2. Matplotlib is imported only when a command runs, so ``robustarm
---help`` stays quick.
+:func:`register` adds the subcommands to the ``robustarm`` parser, each with its handler;
+:func:`robustarm.cli.main` turns a ConfigError into a message and exit status 2. Matplotlib is
+imported only when a command runs, so ``robustarm --help`` stays quick.
 """
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
 from pathlib import Path
 
 
-def add_view_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``animate`` and ``report`` to the ``robustarm`` subcommands."""
     animate = subparsers.add_parser(
         "animate",
@@ -53,6 +51,8 @@ def add_view_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentPa
         "Markdown/CSV tables, every image and table in it.",
     )
     report.add_argument("folder", type=Path, metavar="DIR", help="a robustarm output folder")
+    animate.set_defaults(handler=cmd_animate)
+    report.set_defaults(handler=cmd_report)
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
@@ -69,9 +69,3 @@ def cmd_report(args: argparse.Namespace) -> int:
 
     print(f"wrote {write_report(args.folder)}")
     return 0
-
-
-VIEW_COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "animate": cmd_animate,
-    "report": cmd_report,
-}

@@ -1,0 +1,111 @@
+"""``robustarm run``, ``info`` and ``compare``: commands on experiment files."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robustarm.cli.options import add_set_option
+from robustarm.config import ExperimentConfig, load_experiment
+from robustarm.experiments import bundled_experiments, resolve_experiment
+
+
+def register(sub: Any) -> None:
+    """Add ``run``, ``info`` and ``compare`` to the ``robustarm`` subcommands."""
+    run = sub.add_parser(
+        "run",
+        help="run one experiment into a folder",
+        description="Run one experiment and write DIR/config.toml (the resolved experiment), "
+        "series.npz, metrics.json and PNG plots.",
+    )
+    _add_experiment_arguments(run)
+    run.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    run.set_defaults(handler=cmd_run)
+
+    info = sub.add_parser(
+        "info",
+        help="print Q, the eigenvalues of H̃ and the model's properties",
+        description="Print the Lyapunov matrix Q (eq. 3.24), the eigenvalues of H̃, the range of "
+        "B(q)'s eigenvalues and the conformance checks for the plant and the controller's model.",
+    )
+    _add_experiment_arguments(info)
+    info.set_defaults(handler=cmd_info)
+
+    compare = sub.add_parser(
+        "compare",
+        help="run several controllers on the same plant, trajectory and conditions",
+        description="Run each experiment (they may differ in [controller] only) and write DIR "
+        "with a run folder each, comparison.md (also printed) and overlay plots of error, "
+        "torque and ρ.",
+    )
+    compare.add_argument(
+        "experiments",
+        nargs="+",
+        metavar="EXPERIMENT",
+        help="experiment TOML files or names of bundled experiments; or one campaign file "
+        "(or shipped campaign name) without distributions, whose grid points are compared",
+    )
+    compare.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    add_set_option(compare, "a field in every experiment")
+    compare.set_defaults(handler=cmd_compare)
+
+
+def _add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "experiment",
+        help="an experiment TOML file, or the name of a bundled experiment "
+        f"({', '.join(bundled_experiments())})",
+    )
+    add_set_option(parser, "a field of the file, e.g. --set controller.rho.rate=15")
+
+
+def _load(args: argparse.Namespace) -> ExperimentConfig:
+    return load_experiment(resolve_experiment(args.experiment), tuple(args.overrides))
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from robustarm.output.folders import atomic_folder, check_replaceable
+    from robustarm.workflows.reproduce import progress_bar
+    from robustarm.workflows.run import run_experiment, write_run
+
+    config = _load(args)
+    check_replaceable(args.out)  # before minutes of simulation, not after
+    with progress_bar(config.name) as progress:
+        experiment, result = run_experiment(config, progress=progress)
+    with atomic_folder(args.out) as folder:
+        write_run(folder, experiment, result)
+    metrics = result.metrics()
+    print(f"wrote {args.out}")
+    for key in ("late_rms_error", "late_max_error", "max_torque", "torque_total_variation"):
+        print(f"  {key:24s} {np.array2string(np.asarray(metrics[key]), precision=4)}")
+    if "rho_final" in metrics:
+        print(f"  {'rho_final':24s} {metrics['rho_final']:.4g}")
+    if result.diverged:
+        print(f"  {result.message}")
+    return 0
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    from robustarm.workflows.info import describe_experiment
+
+    print(describe_experiment(_load(args)))
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from robustarm.workflows.campaign.shipped import is_campaign_file, resolve_campaign
+    from robustarm.workflows.compare import compare, variant_configs
+
+    if len(args.experiments) == 1 and is_campaign_file(args.experiments[0]):
+        configs = variant_configs(resolve_campaign(args.experiments[0]), args.overrides)
+    else:
+        configs = [
+            load_experiment(resolve_experiment(name), tuple(args.overrides))
+            for name in args.experiments
+        ]
+    print(compare(configs, args.out))
+    print(f"wrote {args.out}")
+    return 0
