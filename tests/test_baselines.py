@@ -89,12 +89,13 @@ def test_compare_writes_one_table_and_overlays(tmp_path) -> None:
 def test_compare_refuses_different_conditions() -> None:
     import dataclasses
 
-    from robustarm.config import ActuatorsConfig, ConfigError
+    from robustarm.config import ConfigError
+    from robustarm.hardware import Actuators
     from robustarm.workflows.compare import check_comparable
 
     ideal = load_experiment(bundled_experiments()["seed_adaptive_k1000_eps007"])
     limited = dataclasses.replace(
-        ideal, name="limited", actuators=ActuatorsConfig(torque_limit=(1500.0, 800.0))
+        ideal, name="limited", actuators=Actuators(torque_limit=(1500.0, 800.0))
     )
     with pytest.raises(ConfigError, match=r"\[actuators\]"):
         check_comparable([ideal, limited])

@@ -28,7 +28,6 @@ from robustarm.config.reader import (
     parse_section,
 )
 from robustarm.config.schema import (
-    ActuatorsConfig,
     AdaptiveRhoConfig,
     AnalysisConfig,
     BodyConfig,
@@ -38,7 +37,6 @@ from robustarm.config.schema import (
     ComputedTorqueConfig,
     ConstantGainConfig,
     ControllerConfig,
-    DisturbanceConfig,
     ExperimentConfig,
     FixedRhoConfig,
     FrictionConfig,
@@ -65,7 +63,6 @@ from robustarm.config.schema import (
 
 __all__ = [
     "NAME_PATTERN",
-    "ActuatorsConfig",
     "AdaptiveRhoConfig",
     "AnalysisConfig",
     "BodyConfig",
@@ -76,7 +73,6 @@ __all__ = [
     "ConfigError",
     "ConstantGainConfig",
     "ControllerConfig",
-    "DisturbanceConfig",
     "ExperimentConfig",
     "FixedRhoConfig",
     "FrictionConfig",

@@ -144,4 +144,7 @@ def parse_section(cls: type, table: Any, path: str = "") -> Any:
             values[name] = _value(hints[name], table[name], key)
         elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
             raise ConfigError(f"{key} is missing: expected {_describe(hints[name])}")
-    return cls(**values)
+    try:
+        return cls(**values)
+    except ValueError as exc:  # a domain class's own check, e.g. Disturbance's: "omega = ..."
+        raise ConfigError(f"{path}.{exc}" if path else str(exc)) from None

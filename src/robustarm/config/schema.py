@@ -1,5 +1,8 @@
 """The experiment file's schema: one frozen dataclass per TOML table, validated on creation.
 
+Where a table is exactly a domain class's fields (``[actuators]``, ``[disturbance]``), the
+schema is that class itself, so a field is defined once.
+
 Each field's annotation is also what :func:`robustarm.config.reader.parse_section` reads the
 TOML value as; comments and docstrings give the units.
 """
@@ -8,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Literal
+
+from robustarm.hardware import Actuators, Disturbance
 
 # --- the schema -------------------------------------------------------------------------------
 
@@ -341,28 +346,6 @@ class SensorsConfig:
 
 
 @dataclass(frozen=True)
-class ActuatorsConfig:
-    """The drives' limits (``[actuators]``): torque_limit (n,) |τ| <= τ_max [N·m]; rate_limit
-    (n,) |Δτ| / T_s <= rate [N·m/s]. Empty lists are no limits."""
-
-    torque_limit: tuple[float, ...] = ()
-    rate_limit: tuple[float, ...] = ()
-
-
-@dataclass(frozen=True)
-class DisturbanceConfig:
-    """An external torque on the plant (``[disturbance]``), per joint [N·m]:
-    τ_d(t) = constant + amplitude sin(omega t + phase) + step [t >= step_time]."""
-
-    constant: tuple[float, ...] = ()
-    amplitude: tuple[float, ...] = ()
-    omega: tuple[float, ...] = ()
-    phase: tuple[float, ...] = ()
-    step: tuple[float, ...] = ()
-    step_time: float = 0.0
-
-
-@dataclass(frozen=True)
 class AnalysisConfig:
     """Ranges over which ``robustarm info`` evaluates the bounds of §3.2–3.3.
 
@@ -392,5 +375,6 @@ class ExperimentConfig:
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     analysis: AnalysisConfig = field(default_factory=AnalysisConfig)
     sensors: SensorsConfig | None = None
-    actuators: ActuatorsConfig | None = None
-    disturbance: DisturbanceConfig | None = None
+    # The domain classes are the schema where a table is exactly their fields (one definition).
+    actuators: Actuators | None = None
+    disturbance: Disturbance | None = None

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 from robustarm.config import ConfigError, ExperimentConfig
-from robustarm.hardware import Actuators, Disturbance, PayloadChange, Sensors
+from robustarm.hardware import PayloadChange, Sensors
 from robustarm.models.base import Model
 from robustarm.plant import Plant
 
@@ -59,22 +59,9 @@ def build_plant(config: ExperimentConfig, model: Model, after_change: Model | No
     n = model.n
     actuators = disturbance = change = None
     if (a := config.actuators) is not None:
-        actuators = _checked(
-            "actuators", lambda: Actuators(torque_limit=a.torque_limit, rate_limit=a.rate_limit), n
-        )
+        actuators = _checked("actuators", lambda: a, n)
     if (d := config.disturbance) is not None:
-        disturbance = _checked(
-            "disturbance",
-            lambda: Disturbance(
-                constant=d.constant,
-                amplitude=d.amplitude,
-                omega=d.omega,
-                phase=d.phase,
-                step=d.step,
-                step_time=d.step_time,
-            ),
-            n,
-        )
+        disturbance = _checked("disturbance", lambda: d, n)
     grasp = config.plant.payload_change
     if grasp is not None and after_change is not None:
         model_after = after_change
