@@ -21,7 +21,7 @@ def die_once_on_chunk_3(campaign: Campaign, chunk: tuple[int, ...]) -> list[dict
 
 def test_a_dead_worker_loses_nothing(tmp_path, monkeypatch) -> None:
     monkeypatch.setenv(MARKER, str(tmp_path))  # inherited by the spawned workers
-    campaign = Campaign("c", "", 6, 0, 1, 0.01, "nominal", (), ())
+    campaign = Campaign(name="c", samples=6, chunk_size=1, axes=(), points=())
     done: dict[tuple[int, ...], list[dict[str, int]]] = {}
     failed: list[tuple[int, ...]] = []
     LocalExecutor(2).run(

@@ -146,5 +146,7 @@ def parse_section(cls: type, table: Any, path: str = "") -> Any:
             raise ConfigError(f"{key} is missing: expected {_describe(hints[name])}")
     try:
         return cls(**values)
+    except ConfigError:
+        raise
     except ValueError as exc:  # a domain class's own check, e.g. Disturbance's: "omega = ..."
         raise ConfigError(f"{path}.{exc}" if path else str(exc)) from None

@@ -22,7 +22,7 @@ from robustarm.workflows.campaign.distributions import (
 )
 from robustarm.workflows.campaign.executors import DaskExecutor, Executor, LocalExecutor
 from robustarm.workflows.campaign.grid import expand, load_campaign
-from robustarm.workflows.campaign.resolved import Campaign, GridPoint
+from robustarm.workflows.campaign.resolved import Campaign, CampaignSettings, GridPoint
 from robustarm.workflows.campaign.runner import CampaignOutcome, ChunkFailure, run_campaign
 from robustarm.workflows.campaign.sampling import RunSpec, run_spec, sample_seed
 from robustarm.workflows.campaign.schema import (
@@ -40,6 +40,7 @@ __all__ = [
     "Campaign",
     "CampaignFile",
     "CampaignOutcome",
+    "CampaignSettings",
     "CampaignSummary",
     "ChunkFailure",
     "DaskExecutor",

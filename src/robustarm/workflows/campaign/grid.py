@@ -159,13 +159,7 @@ def expand(file: CampaignFile, *, source: str = "") -> Campaign:
             _check(point, file)
             points.append(point)
     return Campaign(
-        name=file.name,
-        notes=file.notes,
-        samples=file.samples,
-        seed=file.seed,
-        chunk_size=file.chunk_size,
-        tolerance=file.tolerance,
-        controller_model=file.controller_model,
+        **file.settings(),
         axes=tuple(axes),
         points=tuple(points),
         source=source,

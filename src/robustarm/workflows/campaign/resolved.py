@@ -8,12 +8,13 @@ results, so resuming from a different campaign is refused.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from robustarm.config import parse_section, to_table
+from robustarm.config import ConfigError, parse_section, to_table
 from robustarm.workflows.campaign.distributions import Distribution
 
 # The table's value for an axis: a number, a TOML literal for lists and tables, or None where
@@ -40,18 +41,41 @@ class GridPoint:
     distributions: tuple[Distribution, ...]
 
 
-@dataclass(frozen=True)
-class Campaign:
-    """A campaign ready to run: ``len(points) * samples`` runs; run ``i`` is sample
-    ``i % samples`` of point ``i // samples``. tolerance [rad]; source : the file's text."""
+@dataclass(frozen=True, kw_only=True)
+class CampaignSettings:
+    """What a campaign file sets besides its base, grid and distributions, defined once for the
+    file as read (:class:`~robustarm.workflows.campaign.schema.CampaignFile`) and the resolved
+    :class:`Campaign`. samples per grid point, seed of the draws, runs per chunk, tolerance
+    [rad] of the late RMS error counted as success, and whether the controller's model takes the
+    sampled values too ("sampled") or stays the base experiment's ("nominal")."""
 
-    name: str
-    notes: str
-    samples: int
-    seed: int
-    chunk_size: int
-    tolerance: float
-    controller_model: Literal["nominal", "sampled"]
+    name: str = ""
+    notes: str = ""
+    samples: int = 1
+    seed: int = 0
+    chunk_size: int = 4
+    tolerance: float = 0.01
+    controller_model: Literal["nominal", "sampled"] = "nominal"
+
+    def __post_init__(self) -> None:
+        for key in ("samples", "chunk_size"):
+            if getattr(self, key) < 1:
+                raise ConfigError(f"{key} = {getattr(self, key)!r}: expected an integer >= 1")
+        if self.seed < 0:
+            raise ConfigError(f"seed = {self.seed!r}: expected an integer >= 0")
+        if self.tolerance <= 0:
+            raise ConfigError(f"tolerance = {self.tolerance!r}: expected a positive angle [rad]")
+
+    def settings(self) -> dict[str, Any]:
+        """These fields alone, to build another class that shares them."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(CampaignSettings)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Campaign(CampaignSettings):
+    """A campaign ready to run: ``len(points) * samples`` runs; run ``i`` is sample
+    ``i % samples`` of point ``i // samples``. source : the file's text."""
+
     axes: tuple[str, ...]
     points: tuple[GridPoint, ...]
     source: str = ""

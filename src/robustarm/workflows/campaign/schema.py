@@ -76,10 +76,11 @@ import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from robustarm.config import ConfigError, apply_override, check_name, parse_section
 from robustarm.workflows.campaign.distributions import Distribution
+from robustarm.workflows.campaign.resolved import CampaignSettings
 
 Override = tuple[str, Any]  # (dotted key, TOML value)
 Axis = tuple[str, tuple[Any, ...]]  # (dotted key, the values swept)
@@ -96,46 +97,23 @@ class Variant:
     axes: tuple[Axis, ...] = ()
 
 
-@dataclass(frozen=True)
-class _Settings:
+@dataclass(frozen=True, kw_only=True)
+class _Settings(CampaignSettings):
     """The typed scalar part of a campaign file (read by :func:`parse_section`)."""
 
     base: str
-    name: str = ""
-    notes: str = ""
-    samples: int = 1
-    seed: int = 0
-    chunk_size: int = 4
-    tolerance: float = 0.01
-    controller_model: Literal["nominal", "sampled"] = "nominal"
     distributions: tuple[Distribution, ...] = ()
 
-    def __post_init__(self) -> None:
-        for key in ("samples", "chunk_size"):
-            if getattr(self, key) < 1:
-                raise ConfigError(f"{key} = {getattr(self, key)!r}: expected an integer >= 1")
-        if self.seed < 0:
-            raise ConfigError(f"seed = {self.seed!r}: expected an integer >= 0")
-        if self.tolerance <= 0:
-            raise ConfigError(f"tolerance = {self.tolerance!r}: expected a positive angle [rad]")
 
-
-@dataclass(frozen=True)
-class CampaignFile:
+@dataclass(frozen=True, kw_only=True)
+class CampaignFile(CampaignSettings):
     """A campaign file as written, before its base experiments are read.
 
-    folder : the file's folder, against which a relative ``base`` resolves; tolerance [rad].
+    folder : the file's folder, against which a relative ``base`` resolves.
     """
 
     folder: Path
     base: str
-    name: str
-    notes: str = ""
-    samples: int = 1
-    seed: int = 0
-    chunk_size: int = 4
-    tolerance: float = 0.01
-    controller_model: Literal["nominal", "sampled"] = "nominal"
     distributions: tuple[Distribution, ...] = ()
     replacements: tuple[Override, ...] = ()
     overrides: tuple[Override, ...] = ()
@@ -264,15 +242,9 @@ def parse_campaign(table: dict[str, Any], *, folder: Path, default_name: str) ->
             _variant(name, t, f"grid.variants.{name}") for name, t in raw_variants.items()
         )
     return CampaignFile(
+        **(settings.settings() | {"name": settings.name or default_name}),
         folder=folder,
         base=settings.base,
-        name=settings.name or default_name,
-        notes=settings.notes,
-        samples=settings.samples,
-        seed=settings.seed,
-        chunk_size=settings.chunk_size,
-        tolerance=settings.tolerance,
-        controller_model=settings.controller_model,
         distributions=settings.distributions,
         replacements=_replacements(table.get("replace", {}), "replace"),
         overrides=_overrides(table.get("set", {}), "set"),
