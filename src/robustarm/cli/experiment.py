@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.cli.options import add_set_option
+from robustarm.cli.options import add_force_option, add_set_option
 from robustarm.config import ExperimentConfig, load_experiment
 from robustarm.experiments import bundled_experiments, resolve_experiment
 
@@ -23,6 +23,7 @@ def register(sub: Any) -> None:
     )
     _add_experiment_arguments(run)
     run.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    add_force_option(run)
     run.set_defaults(handler=cmd_run)
 
     info = sub.add_parser(
@@ -50,6 +51,7 @@ def register(sub: Any) -> None:
     )
     compare.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
     add_set_option(compare, "a field in every experiment")
+    add_force_option(compare)
     compare.set_defaults(handler=cmd_compare)
 
 
@@ -72,10 +74,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     from robustarm.workflows.run import run_experiment, write_run
 
     config = _load(args)
-    check_replaceable(args.out)  # before minutes of simulation, not after
+    check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
     with progress_bar(config.name) as progress:
         experiment, result = run_experiment(config, progress=progress)
-    with atomic_folder(args.out) as folder:
+    with atomic_folder(args.out, force=args.force) as folder:
         write_run(folder, experiment, result)
     metrics = result.metrics()
     print(f"wrote {args.out}")
@@ -106,6 +108,6 @@ def cmd_compare(args: argparse.Namespace) -> int:
             load_experiment(resolve_experiment(name), tuple(args.overrides))
             for name in args.experiments
         ]
-    print(compare(configs, args.out))
+    print(compare(configs, args.out, force=args.force))
     print(f"wrote {args.out}")
     return 0

@@ -15,3 +15,13 @@ def add_set_option(parser: argparse.ArgumentParser, what: str) -> None:
         metavar="KEY=VALUE",
         help=f"override {what} (repeatable; VALUE is read as TOML, bare words as strings)",
     )
+
+
+def add_force_option(parser: argparse.ArgumentParser) -> None:
+    """``--force``: write even where a file robustarm did not write would be overwritten."""
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite files robustarm did not write (by default they are kept, and a clash "
+        "is refused)",
+    )

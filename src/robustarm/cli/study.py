@@ -7,6 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from robustarm.cli.options import add_force_option
 from robustarm.config import ConfigError
 from robustarm.experiments import FIGURES
 
@@ -30,6 +31,7 @@ def register(sub: Any) -> None:
         help="output folder (default: ./out)",
     )
     reproduce.add_argument("--list", action="store_true", help="list the figures and exit")
+    add_force_option(reproduce)
     reproduce.set_defaults(handler=cmd_reproduce)
 
     derive = sub.add_parser(
@@ -64,7 +66,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
             f"unknown figure {unknown[0]!r}: expected one of {', '.join(FIGURES)} "
             "(robustarm reproduce --list)"
         )
-    rows = reproduce(args.figures or list(FIGURES), args.out)
+    rows = reproduce(args.figures or list(FIGURES), args.out, force=args.force)
     print(metrics_table(rows))
     print(f"wrote {args.out}")
     return 0

@@ -10,6 +10,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from robustarm.cli.options import add_force_option
+
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``animate`` and ``report`` to the ``robustarm`` subcommands."""
@@ -51,6 +53,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "Markdown/CSV tables, every image and table in it.",
     )
     report.add_argument("folder", type=Path, metavar="DIR", help="a robustarm output folder")
+    add_force_option(animate)
+    add_force_option(report)
     animate.set_defaults(handler=cmd_animate)
     report.set_defaults(handler=cmd_report)
 
@@ -59,7 +63,7 @@ def cmd_animate(args: argparse.Namespace) -> int:
     from robustarm.output.animate import DEFAULT_NAME, animate_run
 
     out = args.out if args.out is not None else args.run_dir / DEFAULT_NAME
-    path = animate_run(args.run_dir, out, fps=args.fps, speedup=args.speedup)
+    path = animate_run(args.run_dir, out, fps=args.fps, speedup=args.speedup, force=args.force)
     print(f"wrote {path}")
     return 0
 
@@ -67,5 +71,5 @@ def cmd_animate(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from robustarm.output.report import write_report
 
-    print(f"wrote {write_report(args.folder)}")
+    print(f"wrote {write_report(args.folder, force=args.force)}")
     return 0

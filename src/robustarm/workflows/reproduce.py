@@ -43,15 +43,15 @@ def _simulate_once(
     return runs[name]
 
 
-def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
+def reproduce(names: Sequence[str], out: Path, *, force: bool = False) -> list[dict[str, Any]]:
     """Make the named figures under ``out``; each experiment is simulated once and shared."""
-    prepare_output_root(out)  # refuses a foreign folder before anything is simulated
+    prepare_output_root(out, force=force)  # refuses a foreign folder before anything is simulated
     runs: dict[str, tuple[Experiment, Result]] = {}
     rows = []
     for name in tqdm(names, desc="figures", unit="figure", disable=None):
         spec = FIGURES[name]
         made = [(label, *_simulate_once(experiment, runs)) for label, experiment in spec.runs]
-        with atomic_folder(out / name) as folder:
+        with atomic_folder(out / name, force=force) as folder:
             notes = " | ".join(
                 (f"{label}: " if label else "") + describe(experiment)
                 for label, experiment, _ in made
@@ -88,8 +88,8 @@ def reproduce(names: Sequence[str], out: Path) -> list[dict[str, Any]]:
                 lines += ["", "## Comparison", "", table]
             (folder / "NOTES.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     for name in names:  # reports last: each sees its finished folder, the index all of them
-        write_report(out / name)
-    write_index(out)
+        write_report(out / name, force=force)
+    write_index(out, force=force)
     return rows
 
 

@@ -20,6 +20,7 @@ from robustarm.config.builders import build
 from robustarm.output.animate.figure import DPI, arm_figure
 from robustarm.output.animate.paths import Kinematics, arm_paths
 from robustarm.output.animate.writer import movie_writer
+from robustarm.output.folders import claim_file, record_file
 from robustarm.result import Result
 
 DEFAULT_NAME = "animation.gif"
@@ -108,11 +109,16 @@ def animate_run(
     fps: int = 30,
     speedup: float = 1.0,
     progress: bool = True,
+    force: bool = False,
 ) -> Path:
     """Animate a run folder (written by ``robustarm run`` or
-    :func:`robustarm.workflows.run.write_run`)
-    into ``out_path`` (.gif, or .mp4 with ffmpeg on PATH); returns ``out_path``."""
+    :func:`robustarm.workflows.run.write_run`) into ``out_path`` (.gif, or .mp4 with ffmpeg on
+    PATH); returns ``out_path``. A file there that robustarm did not write is refused
+    (ConfigError) unless ``force``."""
+    claim_file(Path(out_path), force=force)
     kinematics, result, title = load_run(Path(run_dir))
-    return animate_result(
+    path = animate_result(
         kinematics, result, out_path, fps=fps, speedup=speedup, title=title, progress=progress
     )
+    record_file(Path(path))
+    return path

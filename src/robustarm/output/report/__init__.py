@@ -215,25 +215,26 @@ def _folder_report(folder: Path, kind: Kind) -> tuple[str, Markup]:
 # --- entry points ------------------------------------------------------------------------------
 
 
-def write_report(folder: str | Path) -> Path:
+def write_report(folder: str | Path, *, force: bool = False) -> Path:
     """Write ``folder/report.html`` and return its path; for a reproduce output folder, write
-    each figure folder's report and the index, and return the index's path."""
+    each figure folder's report and the index, and return the index's path. A report.html that
+    robustarm did not write is refused (ConfigError) unless ``force``."""
     folder = Path(folder)
     kind = folder_kind(folder)
     if kind == "reproduce":
         for figure in figure_folders(folder):
-            write_report(figure)
-        return write_index(folder)
+            write_report(figure, force=force)
+        return write_index(folder, force=force)
     if kind == "run":
         title, body = f"Run {folder.name}", run_section(folder)
     elif kind == "figure":
         title, body = _figure_report(folder)
     else:
         title, body = _folder_report(folder, kind)
-    return write_page(folder / REPORT, title, body)
+    return write_page(folder / REPORT, title, body, force=force)
 
 
-def write_index(out_dir: str | Path) -> Path:
+def write_index(out_dir: str | Path, *, force: bool = False) -> Path:
     """Write ``out_dir/index.html``: every figure folder's image and caption, linking its report."""
     out_dir = Path(out_dir)
     figures = figure_folders(out_dir) if out_dir.is_dir() else []
@@ -269,4 +270,4 @@ def write_index(out_dir: str | Path) -> Path:
             *rows,
         ]
     )
-    return write_page(out_dir / INDEX, "robustarm reproduce", body)
+    return write_page(out_dir / INDEX, "robustarm reproduce", body, force=force)

@@ -18,6 +18,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from robustarm.config import ConfigError
+from robustarm.output.folders import GENERATOR, claim_file, record_file
 
 # SVG is left out on purpose: it can carry scripts and external references.
 MEDIA_TYPES = {
@@ -183,17 +184,21 @@ def page(title: str, body: object) -> str:
         '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         f'<meta http-equiv="Content-Security-Policy" content="{CSP}">\n'
         '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f'<meta name="generator" content="{GENERATOR}">\n'
         f"<title>{esc(title)}</title>\n<style>{CSS}</style>\n</head>\n"
         f"<body>\n<main>\n{esc(body)}\n</main>\n</body>\n</html>\n"
     )
 
 
-def write_page(path: Path, title: str, body: object) -> Path:
-    """Write the page, complete or not at all (a temporary file renamed into place)."""
+def write_page(path: Path, title: str, body: object, *, force: bool = False) -> Path:
+    """Write the page, complete or not at all (a temporary file renamed into place); refuse to
+    overwrite a file robustarm did not write unless ``force``."""
+    claim_file(path, force=force)
     partial = path.with_name(f".{path.name}.partial")
     try:
         partial.write_text(page(title, body), encoding="utf-8")
         os.replace(partial, path)
     finally:
         partial.unlink(missing_ok=True)
+    record_file(path)
     return path
