@@ -149,6 +149,7 @@ def test_a_file_is_claimed_only_if_robustarm_wrote_it(tmp_path) -> None:
 def test_the_commands_refuse_with_exit_status_2_and_touch_nothing(tmp_path, capsys) -> None:
     from robustarm.cli import main
 
+    (tmp_path / "fig.png").write_bytes(b"\x89PNG\r\n\x1a\n")
     (tmp_path / "report.html").write_text("mine", encoding="utf-8")
     assert main(["report", str(tmp_path)]) == 2
     assert "report.html: exists and was not written by robustarm" in capsys.readouterr().err
