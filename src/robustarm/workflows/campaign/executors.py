@@ -10,19 +10,22 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import re
 import traceback
 from collections import deque
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 from robustarm.config import ConfigError
 from robustarm.workflows.campaign.resolved import Campaign
 from robustarm.workflows.campaign.worker import Chunk, Row
 
 Task = Callable[[Campaign, Chunk], list[Row]]
+# A Dask scheduler's address: protocol://host:port (host a name, IPv4, or [IPv6]).
+ADDRESS = re.compile(r"(?:tcp|tls|ucx)://(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(?P<port>\d{1,5})")
 
 # Workers that die before finishing anything are not a chunk's fault: usually a script that
 # starts a campaign without the main guard, which every spawned worker re-runs.
@@ -36,7 +39,10 @@ OnFailed = Callable[[Chunk, int, str], None]
 
 
 class Executor(Protocol):
-    """Runs chunks somewhere; see the module docstring."""
+    """Runs chunks somewhere; see the module docstring. ``check()`` raises ConfigError where
+    the chunks could not run (an unreachable cluster), before anything is created."""
+
+    def check(self) -> None: ...
 
     def run(
         self,
@@ -74,6 +80,9 @@ class LocalExecutor:
     def __post_init__(self) -> None:
         if self.workers is not None and self.workers < 1:
             raise ConfigError(f"--workers {self.workers}: expected at least 1")
+
+    def check(self) -> None:
+        """Nothing to check: this machine is there."""
 
     @property
     def n_workers(self) -> int:
@@ -153,6 +162,30 @@ class DaskExecutor:
     """
 
     address: str
+    timeout: float = 30.0  # [s] to connect to the scheduler
+
+    def __post_init__(self) -> None:
+        match = ADDRESS.fullmatch(self.address.strip()) if isinstance(self.address, str) else None
+        if match is None or not 0 < int(match.group("port")) < 65536:
+            shown = repr(self.address)[:80]
+            raise ConfigError(
+                f"--cluster {shown}: expected a scheduler address PROTOCOL://HOST:PORT, e.g. "
+                "tcp://10.0.0.5:8786 (protocols: tcp, tls, ucx)"
+            )
+
+    def _client(self) -> Any:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ConfigError('--cluster needs Dask: pip install "dask[distributed]"') from None
+        try:
+            return Client(self.address, timeout=f"{self.timeout}s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
+
+    def check(self) -> None:
+        """Connect once and close: a campaign checks its cluster before it creates anything."""
+        self._client().close()
 
     def run(
         self,
@@ -164,15 +197,9 @@ class DaskExecutor:
         on_done: OnDone,
         on_failed: OnFailed,
     ) -> None:
-        try:
-            from distributed import Client, as_completed
-        except ImportError:
-            raise ConfigError('--cluster needs Dask: pip install "dask[distributed]"') from None
-        try:
-            client = Client(self.address, timeout="30s")
-        except (OSError, TimeoutError) as exc:
-            raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
-        with client:
+        from distributed import as_completed
+
+        with self._client() as client:
             # Sent once, not once per chunk.
             shared = client.scatter(campaign, broadcast=True)
             futures = {

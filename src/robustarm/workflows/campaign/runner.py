@@ -69,6 +69,8 @@ def run_campaign(
     module, so a script must call this under ``if __name__ == "__main__":``.
     """
     out_dir = Path(out_dir)
+    executor = executor or LocalExecutor()
+    executor.check()  # an unreachable cluster is refused before the folder is made
     done = storage.prepare(out_dir, campaign, resume=resume)
     todo = [i for i in range(campaign.n_runs) if i not in done]
     failures: list[ChunkFailure] = []
@@ -96,7 +98,7 @@ def run_campaign(
             )
 
         if todo:
-            (executor or LocalExecutor()).run(
+            executor.run(
                 run_chunk,
                 campaign,
                 chunks_of(todo, campaign.chunk_size),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -132,11 +133,34 @@ def _parts(folder: Path) -> Iterator[Path]:
     return iter(sorted((Path(folder) / PARTS).glob("part-*.parquet")))
 
 
+CORRUPT_SUFFIX = ".corrupt"
+
+
+def _set_aside(part: Path, error: Exception) -> None:
+    """Rename an unreadable part (a disk that filled, a copy cut short) out of the table's
+    way, keeping it for inspection, and say so: its runs count as not done and are redone."""
+    aside = part.with_name(part.name + CORRUPT_SUFFIX)
+    os.replace(part, aside)
+    reason = (
+        str(error).strip().splitlines()[0][:200] if str(error).strip() else type(error).__name__
+    )
+    print(
+        f"robustarm campaign: {part} is unreadable ({reason}); moved to {aside.name}, its runs "
+        "will be run again",
+        file=sys.stderr,
+    )
+
+
 def done_runs(folder: Path) -> set[int]:
-    """The runs of every part on disk."""
+    """The runs of every readable part on disk (unreadable parts are set aside)."""
     done: set[int] = set()
-    for part in _parts(folder):
-        done.update(pq.read_table(part, columns=["run"]).column("run").to_pylist())
+    for part in list(_parts(folder)):
+        try:
+            runs = pq.read_table(part, columns=["run"]).column("run").to_pylist()
+        except (pa.ArrowException, OSError) as exc:
+            _set_aside(part, exc)
+            continue
+        done.update(runs)
     return done
 
 

@@ -1,0 +1,80 @@
+"""A campaign survives a corrupt part and refuses a bad cluster before it creates anything."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from robustarm.config import ConfigError
+from robustarm.workflows.campaign import DaskExecutor, LocalExecutor, load_campaign, run_campaign
+from robustarm.workflows.campaign.storage import CORRUPT_SUFFIX, PARTS, TABLE
+
+CAMPAIGN = """
+base = "seed_ct_uncertain"
+name = "tiny"
+samples = 3
+seed = 5
+chunk_size = 1
+set = { "simulation.t_final" = 0.05 }
+
+[[distributions]]
+type = "relative"
+target = "plant.params.m_l1"
+percent = 20
+"""
+
+
+def _rows(folder: Path) -> list[dict]:
+    """The results table as rows, NaN made comparable (a run that never settles has NaN)."""
+    return [
+        {k: "nan" if isinstance(v, float) and math.isnan(v) else v for k, v in row.items()}
+        for row in pq.read_table(folder / TABLE).to_pylist()
+    ]
+
+
+def test_a_truncated_part_is_set_aside_reported_and_its_runs_redone(tmp_path, capsys) -> None:
+    path = tmp_path / "tiny.toml"
+    path.write_text(CAMPAIGN, encoding="utf-8")
+    campaign = load_campaign(path)
+    whole, out = tmp_path / "whole", tmp_path / "out"
+    run_campaign(campaign, whole, executor=LocalExecutor(1), progress=False)
+    run_campaign(campaign, out, executor=LocalExecutor(1), progress=False)
+    part = sorted((out / PARTS).glob("part-*.parquet"))[1]
+    data = part.read_bytes()
+    part.write_bytes(data[: len(data) // 2])  # a disk that filled mid-write, a copy cut short
+    outcome = run_campaign(campaign, out, executor=LocalExecutor(1), resume=True, progress=False)
+    assert outcome.complete and not outcome.failures
+    assert f"{part} is unreadable" in capsys.readouterr().err
+    assert part.with_name(part.name + CORRUPT_SUFFIX).exists()  # kept for inspection
+    assert _rows(out) == _rows(whole)
+
+
+@pytest.mark.parametrize(
+    "address", ["not an address", "tcp://host", "http://host:8786", "tcp://host:99999", ""]
+)
+def test_a_malformed_cluster_address_is_one_line(address) -> None:
+    with pytest.raises(ConfigError, match="expected a scheduler address PROTOCOL://HOST:PORT"):
+        DaskExecutor(address)
+
+
+def test_an_unreachable_cluster_is_refused_before_the_campaign_folder_exists(tmp_path) -> None:
+    path = tmp_path / "tiny.toml"
+    path.write_text(CAMPAIGN, encoding="utf-8")
+    out = tmp_path / "out"
+    # Port 9 (discard) on loopback: nothing listens, the connection is refused at once.
+    cmd = [sys.executable, "-m", "robustarm", "campaign", str(path), "--out", str(out)]
+    cmd += ["--cluster", "tcp://127.0.0.1:9"]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2, done.stderr
+    assert "--cluster tcp://127.0.0.1:9: cannot connect" in done.stderr
+    assert "Traceback" not in done.stderr
+    assert not out.exists()
+    bad = [*cmd[:-1], "tcp:/oops"]
+    done = subprocess.run(bad, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and "expected a scheduler address" in done.stderr
+    assert not out.exists()
