@@ -78,3 +78,34 @@ def test_an_unreachable_cluster_is_refused_before_the_campaign_folder_exists(tmp
     done = subprocess.run(bad, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "expected a scheduler address" in done.stderr
     assert not out.exists()
+
+
+def test_workers_exit_when_the_campaign_process_is_killed(tmp_path) -> None:
+    import os
+    import signal
+    import time
+
+    import psutil
+
+    path = tmp_path / "long.toml"
+    text = CAMPAIGN.replace("samples = 3", "samples = 400").replace("0.05", "2.0")
+    path.write_text(text, encoding="utf-8")
+    cmd = [sys.executable, "-m", "robustarm", "campaign", str(path), "--out", str(tmp_path / "o")]
+    process = subprocess.Popen(
+        [*cmd, "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    try:
+        parent = psutil.Process(process.pid)
+        deadline = time.monotonic() + 120
+        children: list[psutil.Process] = []
+        while len(children) < 2 and time.monotonic() < deadline:
+            time.sleep(0.1)
+            children = parent.children(recursive=True)
+        assert len(children) >= 2, "the workers did not start"
+    finally:
+        os.kill(process.pid, signal.SIGKILL)  # the campaign alone: its workers are not told
+        process.wait()
+    _, alive = psutil.wait_procs(children, timeout=10)
+    for p in alive:
+        p.kill()
+    assert not alive, f"{len(alive)} processes outlived the campaign by 10 s"

@@ -11,6 +11,8 @@ from __future__ import annotations
 import multiprocessing
 import os
 import re
+import threading
+import time
 import traceback
 from collections import deque
 from collections.abc import Callable, Sequence
@@ -65,6 +67,24 @@ def describe_error(exc: BaseException) -> str:
     return text
 
 
+PARENT_POLL = 0.5  # [s] how often a worker checks that the campaign that started it is alive
+
+
+def watch_parent(parent: int) -> None:
+    """In a worker: exit as soon as ``parent`` (the campaign's process) is gone.
+
+    A pool's workers outlive a parent killed with SIGKILL (nothing tells them), holding memory
+    and a CPU each; a daemon thread that sees the worker re-parented ends it.
+    """
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="robustarm-watch-parent", daemon=True).start()
+
+
 @dataclass(frozen=True)
 class LocalExecutor:
     """A pool of ``workers`` processes on this machine (default: every core).
@@ -90,7 +110,9 @@ class LocalExecutor:
 
     def _pool(self) -> ProcessPoolExecutor:
         context = multiprocessing.get_context("spawn")
-        return ProcessPoolExecutor(self.n_workers, mp_context=context)
+        return ProcessPoolExecutor(
+            self.n_workers, mp_context=context, initializer=watch_parent, initargs=(os.getpid(),)
+        )
 
     def run(
         self,
