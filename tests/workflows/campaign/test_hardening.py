@@ -98,14 +98,17 @@ def test_workers_exit_when_the_campaign_process_is_killed(tmp_path) -> None:
         parent = psutil.Process(process.pid)
         deadline = time.monotonic() + 120
         children: list[psutil.Process] = []
-        while len(children) < 2 and time.monotonic() < deadline:
+        # The two workers and multiprocessing's resource tracker.
+        while len(children) < 3 and time.monotonic() < deadline:
             time.sleep(0.1)
             children = parent.children(recursive=True)
-        assert len(children) >= 2, "the workers did not start"
+        assert len(children) >= 3, "the workers did not start"
     finally:
         os.kill(process.pid, signal.SIGKILL)  # the campaign alone: its workers are not told
         process.wait()
     _, alive = psutil.wait_procs(children, timeout=10)
+    # An exited process nobody reaps (no init in a container) stays a zombie: it is gone.
+    alive = [p for p in alive if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
     for p in alive:
         p.kill()
     assert not alive, f"{len(alive)} processes outlived the campaign by 10 s"
