@@ -65,6 +65,11 @@ class Sinusoid:
         cls, start: tuple[float, ...], amplitude: tuple[float, ...], omega: tuple[float, ...]
     ) -> Sinusoid:
         """q_d = start + amplitude (1 − cos(omega t)): at rest at ``start`` when t = 0."""
+        if len(start) != len(amplitude):
+            raise ValueError(
+                f"start has {len(start)} values, amplitude {len(amplitude)}: expected one value "
+                "per joint in each"
+            )
         return cls(
             offset=tuple(s + a for s, a in zip(start, amplitude, strict=True)),
             amplitude=tuple(-a for a in amplitude),

@@ -29,6 +29,7 @@ from robustarm.cli import bench, campaign, experiment, study, view
 from robustarm.config import ConfigError
 
 EXIT_BAD_INPUT = 2
+MESSAGE_LIMIT = 1000  # characters of an error message printed
 REGISTRATIONS = (
     experiment.register,
     study.register,
@@ -57,7 +58,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.handler(args))
     except ConfigError as exc:
-        print(f"robustarm {args.command}: error: {exc}", file=sys.stderr)
+        message = str(exc)
+        if len(message) > MESSAGE_LIMIT:  # a value echoed whole is no help: cut, say how long
+            message = f"{message[:MESSAGE_LIMIT]}… ({len(message)} characters)"
+        print(f"robustarm {args.command}: error: {message}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

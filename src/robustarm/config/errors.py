@@ -5,3 +5,14 @@ from __future__ import annotations
 
 class ConfigError(ValueError):
     """An experiment file or override is invalid; the message says where and what was expected."""
+
+
+SHOWN = 60  # characters of a value a message repeats: enough to recognise it, never a page
+
+
+def shown(value: object, limit: int = SHOWN) -> str:
+    """``repr(value)`` for a message, cut to ``limit`` characters with the full length said."""
+    text = repr(value)
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}… ({len(text)} characters)"

@@ -11,7 +11,7 @@ from typing import Any
 
 import tomli_w
 
-from robustarm.config.errors import ConfigError
+from robustarm.config.errors import ConfigError, shown
 from robustarm.config.reader import parse_section
 from robustarm.config.schema import ExperimentConfig
 
@@ -61,7 +61,7 @@ def check_name(key: str, name: str) -> None:
     """Raise ConfigError unless ``name`` is a plain file name (no path separators, no '..')."""
     if not NAME_PATTERN.fullmatch(name) or ".." in name:
         raise ConfigError(
-            f"{key} = {name!r}: expected a plain name of letters, digits, '_', '-' and '.' "
+            f"{key} = {shown(name)}: expected a plain name of letters, digits, '_', '-' and '.' "
             "(it names a folder), starting with a letter or digit"
         )
 
@@ -86,7 +86,7 @@ def load_table(path: str | Path) -> dict[str, Any]:
     """The raw TOML table of an experiment file, with a clear error if unreadable."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a BOM from a Windows editor is fine
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read the experiment file ({exc.strerror})") from None
     except UnicodeDecodeError:

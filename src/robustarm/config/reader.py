@@ -10,7 +10,7 @@ import types
 import typing
 from typing import Any, Literal, Union
 
-from robustarm.config.errors import ConfigError
+from robustarm.config.errors import ConfigError, shown
 from robustarm.config.expressions import ExpressionError, parse_number
 
 
@@ -40,19 +40,28 @@ def _describe(annotation: Any) -> str:
     return str(annotation)
 
 
+def _is_matrix(annotation: Any) -> bool:
+    args = typing.get_args(annotation)
+    return (
+        typing.get_origin(annotation) is tuple
+        and bool(args)
+        and typing.get_origin(args[0]) is tuple
+    )
+
+
 def _number(value: Any, path: str) -> float:
     if isinstance(value, bool):
-        raise ConfigError(f"{path} = {value!r}: expected a number, got a boolean")
+        raise ConfigError(f"{path} = {shown(value)}: expected a number, got a boolean")
     if isinstance(value, int | float):
         if not math.isfinite(value):
-            raise ConfigError(f"{path} = {value!r}: expected a finite number")
+            raise ConfigError(f"{path} = {shown(value)}: expected a finite number")
         return float(value)
     if isinstance(value, str):
         try:
             return parse_number(value)
         except ExpressionError as exc:
-            raise ConfigError(f"{path} = {value!r}: expected a number ({exc})") from None
-    raise ConfigError(f"{path} = {value!r}: expected a number, got {type(value).__name__}")
+            raise ConfigError(f"{path} = {shown(value)}: expected a number ({exc})") from None
+    raise ConfigError(f"{path} = {shown(value)}: expected a number, got {type(value).__name__}")
 
 
 def _value(annotation: Any, value: Any, path: str) -> Any:
@@ -63,6 +72,11 @@ def _value(annotation: Any, value: Any, path: str) -> Any:
             return _value(options[0], value, path)
         if all(dataclasses.is_dataclass(a) for a in options):
             return _tagged(options, value, path)
+        if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
+            # A list of lists can only be meant as a matrix: its errors explain it best.
+            matrices = [o for o in options if _is_matrix(o)]
+            if len(matrices) == 1:
+                return _value(matrices[0], value, path)
         errors = []
         for option in options:
             try:
@@ -73,30 +87,37 @@ def _value(annotation: Any, value: Any, path: str) -> Any:
         deepest = max(errors, key=lambda message: len(message.split(" ", 1)[0]))
         if deepest.split(" ", 1)[0] != path:
             raise ConfigError(deepest)
-        raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
+        raise ConfigError(f"{path} = {shown(value)}: expected {_describe(annotation)}")
     if annotation is float:
         return _number(value, path)
     if annotation is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{path} = {value!r}: expected an integer")
+            raise ConfigError(f"{path} = {shown(value)}: expected an integer")
         return value
     if annotation is str:
         if not isinstance(value, str):
-            raise ConfigError(f"{path} = {value!r}: expected a string")
+            raise ConfigError(f"{path} = {shown(value)}: expected a string")
         return value
     if origin is Literal:
         choices = typing.get_args(annotation)
         if value not in choices:
-            raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
+            raise ConfigError(f"{path} = {shown(value)}: expected {_describe(annotation)}")
         return value
     if origin is tuple:
         if not isinstance(value, list):
-            raise ConfigError(f"{path} = {value!r}: expected {_describe(annotation)}")
+            raise ConfigError(f"{path} = {shown(value)}: expected {_describe(annotation)}")
         inner = typing.get_args(annotation)[0]
-        return tuple(_value(inner, v, f"{path}[{i}]") for i, v in enumerate(value))
+        items = tuple(_value(inner, v, f"{path}[{i}]") for i, v in enumerate(value))
+        if typing.get_origin(inner) is tuple and len({len(row) for row in items}) > 1:
+            lengths = ", ".join(str(len(row)) for row in items)
+            raise ConfigError(
+                f"{path} = {shown(value)}: expected a matrix, rows of equal length (the rows have "
+                f"{lengths} values)"
+            )
+        return items
     if origin is dict:
         if not isinstance(value, dict):
-            raise ConfigError(f"{path} = {value!r}: expected a table of numbers")
+            raise ConfigError(f"{path} = {shown(value)}: expected a table of numbers")
         return {str(k): _number(v, f"{path}.{k}") for k, v in value.items()}
     if dataclasses.is_dataclass(annotation):
         return parse_section(typing.cast(type, annotation), value, path)
@@ -114,12 +135,12 @@ def _tagged(options: list[Any], value: Any, path: str) -> Any:
     """A table whose ``type`` key picks one of several dataclasses."""
     tags = {typing.get_args(_hints(o)["type"])[0]: o for o in options}
     if not isinstance(value, dict):
-        raise ConfigError(f"{path} = {value!r}: expected a table with a 'type' key")
+        raise ConfigError(f"{path} = {shown(value)}: expected a table with a 'type' key")
     if "type" not in value:
         raise ConfigError(f"{path}.type is missing: expected one of {', '.join(map(repr, tags))}")
     if value["type"] not in tags:
         raise ConfigError(
-            f"{path}.type = {value['type']!r}: expected one of {', '.join(map(repr, tags))}"
+            f"{path}.type = {shown(value['type'])}: expected one of {', '.join(map(repr, tags))}"
         )
     return parse_section(tags[value["type"]], value, path)
 
@@ -128,7 +149,7 @@ def parse_section(cls: type, table: Any, path: str = "") -> Any:
     """Read a TOML table into the dataclass ``cls``; unknown or missing keys are errors."""
     where = path or "the file"
     if not isinstance(table, dict):
-        raise ConfigError(f"{where} = {table!r}: expected a table")
+        raise ConfigError(f"{where} = {shown(table)}: expected a table")
     hints = _hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(table) - set(fields))

@@ -3,8 +3,10 @@ URDF string or a programmatic :class:`~robustarm.models.tree.chain.Chain`."""
 
 from __future__ import annotations
 
+import contextlib
 import os
-from collections.abc import Sequence
+import sys
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -21,12 +23,28 @@ from robustarm.models.tree.model import PinocchioModel
 URDF_STRING = "<URDF string>"
 
 
+@contextlib.contextmanager
+def _native_stderr_silenced() -> Iterator[None]:
+    """Silence file descriptor 2 for a call into urdfdom, which logs its parse errors in C++
+    before Pinocchio raises; the exception's message says what was wrong, once."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "wb") as null:
+            os.dup2(null.fileno(), 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
 def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
     """Parse a URDF file path or an XML string; return the tree and the name to report."""
     text = os.fspath(source)
     if isinstance(source, str) and text.lstrip().startswith("<"):
         try:
-            return pin.buildModelFromXML(text), URDF_STRING
+            with _native_stderr_silenced():
+                return pin.buildModelFromXML(text), URDF_STRING
         except (ValueError, RuntimeError) as error:
             raise RobotDescriptionError(
                 f"{URDF_STRING}: not a valid URDF model ({error})"
@@ -35,7 +53,8 @@ def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
     if not path.is_file():
         raise RobotDescriptionError(f"{path}: URDF file not found")
     try:
-        return pin.buildModelFromUrdf(str(path)), str(path)
+        with _native_stderr_silenced():
+            return pin.buildModelFromUrdf(str(path)), str(path)
     except (ValueError, RuntimeError) as error:
         raise RobotDescriptionError(f"{path}: not a valid URDF model ({error})") from None
 

@@ -221,7 +221,7 @@ def load_campaign(path: str | Path, overrides: Sequence[str] = ()) -> Campaign:
     """
     path = Path(path)
     file = read_campaign_file(path, overrides)
-    source = path.read_text(encoding="utf-8")
+    source = path.read_text(encoding="utf-8-sig")
     if overrides:
         source += "\n# Overridden on the command line:\n" + "".join(
             f"# --set {assignment}\n" for assignment in overrides

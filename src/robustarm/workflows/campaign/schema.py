@@ -261,7 +261,7 @@ def read_campaign_file(path: str | Path, overrides: Sequence[str] = ()) -> Campa
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read the campaign file ({exc.strerror})") from None
     try:

@@ -32,6 +32,6 @@ def is_campaign_file(name_or_path: str) -> bool:
     if not path.exists():
         return name_or_path in shipped_campaigns() or path.stem in shipped_campaigns()
     try:
-        return "base" in tomllib.loads(path.read_text(encoding="utf-8"))
+        return "base" in tomllib.loads(path.read_text(encoding="utf-8-sig"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
         return False
