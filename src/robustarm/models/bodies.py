@@ -37,19 +37,33 @@ def _matrix3(name: str, value: object) -> Matrix3:
     return (a, b, c)
 
 
-def check_inertia_tensor(name: str, inertia: Array) -> None:
-    """Raise unless ``inertia : (3, 3)`` is finite, symmetric and positive semidefinite.
+def check_inertia_tensor(name: str, inertia: Array, *, triangle: bool = False) -> None:
+    """Raise unless ``inertia : (3, 3)`` is finite, symmetric and positive semidefinite, and
+    with ``triangle`` its principal moments satisfy I_a + I_b >= I_c (every real body does).
 
-    The triangle inequalities of a real body are not enforced: the seed's planar parameters give
-    only the inertia about z, and a tensor such as diag(0, I, I) is a legitimate thin rod.
+    The triangle inequalities are asked of URDF links and of bodies that met them before a
+    change, not of every tensor: the seed's planar parameters give only the inertia about z
+    (diag(0, 0, I) stands for a body whose other moments do not matter in the plane).
     """
     if inertia.shape != (3, 3) or not np.all(np.isfinite(inertia)):
         raise ValueError(f"{name}: expected a finite 3 × 3 inertia tensor, got {inertia!r}")
     scale = max(float(np.abs(inertia).max()), 1e-300)
     if np.abs(inertia - inertia.T).max() > 1e-12 * scale:
         raise ValueError(f"{name}: inertia tensor {inertia.tolist()} is not symmetric")
-    if np.linalg.eigvalsh(inertia).min() < -1e-12 * scale:
+    moments = np.linalg.eigvalsh(inertia)  # ascending
+    if moments.min() < -1e-12 * scale:
         raise ValueError(f"{name}: inertia tensor {inertia.tolist()} is not positive semidefinite")
+    if triangle and not satisfies_triangle(inertia):
+        raise ValueError(
+            f"{name}: principal moments {[float(f'{m:.6g}') for m in moments]} kg·m² break the "
+            "triangle inequality I1 + I2 >= I3 that every rigid body meets"
+        )
+
+
+def satisfies_triangle(inertia: Array) -> bool:
+    """Whether the principal moments of ``inertia : (3, 3)`` satisfy I1 + I2 >= I3 (to 1e-9)."""
+    moments = np.linalg.eigvalsh(np.asarray(inertia, dtype=float))
+    return bool(moments[0] + moments[1] >= moments[2] - 1e-9 * max(float(moments[2]), 1e-300))
 
 
 @dataclass(frozen=True)

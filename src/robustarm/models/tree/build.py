@@ -19,6 +19,7 @@ from robustarm.models.tree.chain import Chain, ChainJoint
 from robustarm.models.tree.convert import se3, spatial_inertia
 from robustarm.models.tree.errors import RobotDescriptionError
 from robustarm.models.tree.model import PinocchioModel
+from robustarm.models.tree.physics import check_mass_matrix, check_urdf_inertials
 
 URDF_STRING = "<URDF string>"
 
@@ -38,10 +39,18 @@ def _native_stderr_silenced() -> Iterator[None]:
         os.close(saved)
 
 
+def _check_inertials(xml: str, origin: str) -> None:
+    try:
+        check_urdf_inertials(xml)
+    except RobotDescriptionError as error:
+        raise RobotDescriptionError(f"{origin}: {error}") from None
+
+
 def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
     """Parse a URDF file path or an XML string; return the tree and the name to report."""
     text = os.fspath(source)
     if isinstance(source, str) and text.lstrip().startswith("<"):
+        _check_inertials(text, URDF_STRING)
         try:
             with _native_stderr_silenced():
                 return pin.buildModelFromXML(text), URDF_STRING
@@ -52,6 +61,7 @@ def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
     path = Path(text)
     if not path.is_file():
         raise RobotDescriptionError(f"{path}: URDF file not found")
+    _check_inertials(path.read_text(encoding="utf-8", errors="replace"), str(path))
     try:
         with _native_stderr_silenced():
             return pin.buildModelFromUrdf(str(path)), str(path)
@@ -83,6 +93,7 @@ def from_urdf(
         tree = pin.buildReducedModel(tree, ids, pin.neutral(tree))
     tree.gravity = pin.Motion(np.array(gravity, dtype=float), np.zeros(3))
     try:
+        check_mass_matrix(tree)
         return PinocchioModel(tree, joint_friction or Friction(), tip_frame)
     except RobotDescriptionError as error:
         raise RobotDescriptionError(f"{origin}: {error}") from None
@@ -128,4 +139,5 @@ def from_chain(chain: Chain, *, joint_friction: Friction | None = None) -> Pinoc
     tree.rotorGearRatio = np.array(gear_ratio)
     tree.armature = tree.rotorInertia * tree.rotorGearRatio**2
     tree.gravity = pin.Motion(np.array(chain.gravity), np.zeros(3))
+    check_mass_matrix(tree)
     return PinocchioModel(tree, joint_friction or Friction(), "tip")

@@ -14,9 +14,10 @@ from typing import Any, Literal
 import numpy as np
 import pinocchio as pin
 
-from robustarm.models.bodies import check_inertia_tensor
+from robustarm.models.bodies import check_inertia_tensor, satisfies_triangle
 from robustarm.models.tree.errors import RobotDescriptionError
 from robustarm.models.tree.model import PinocchioModel
+from robustarm.models.tree.physics import check_mass_matrix
 from robustarm.types import Array
 
 Quantity = Literal["mass", "com", "inertia", "armature", "joint_xyz", "frame_xyz"]
@@ -105,6 +106,9 @@ def _apply(tree: Any, change: ParameterChange) -> None:
     else:
         body = tree.inertias[j]
         mass, com, inertia = body.mass, np.array(body.lever), np.array(body.inertia)
+        # A change may not make a body unphysical that was physical: keep the triangle
+        # inequality where it held (a URDF's links), not where it never did (planar bodies).
+        triangle = mass > 0 and satisfies_triangle(inertia)
         if change.quantity == "mass":
             mass = float(change.apply_to(np.asarray(mass)))
             if not mass >= 0:
@@ -113,7 +117,7 @@ def _apply(tree: Any, change: ParameterChange) -> None:
             com = change.apply_to(com)
         else:
             inertia = change.apply_to(inertia)
-            check_inertia_tensor(f"{change.target} inertia", inertia)
+            check_inertia_tensor(f"{change.target} inertia", inertia, triangle=triangle)
         tree.inertias[j] = pin.Inertia(mass, com, inertia)
 
 
@@ -126,4 +130,9 @@ def wrong_copy(model: PinocchioModel, changes: Sequence[ParameterChange]) -> Pin
     tree = model.pinocchio_model()
     for change in changes:
         _apply(tree, change)
+    if changes:
+        try:
+            check_mass_matrix(tree)
+        except RobotDescriptionError as error:
+            raise ValueError(f"after [[model.changes]]: {error}") from None
     return PinocchioModel(tree, model.joint_friction, model.tip_frame)
