@@ -138,7 +138,7 @@ def _tagged(options: list[Any], value: Any, path: str) -> Any:
         raise ConfigError(f"{path} = {shown(value)}: expected a table with a 'type' key")
     if "type" not in value:
         raise ConfigError(f"{path}.type is missing: expected one of {', '.join(map(repr, tags))}")
-    if value["type"] not in tags:
+    if not isinstance(value["type"], str) or value["type"] not in tags:
         raise ConfigError(
             f"{path}.type = {shown(value['type'])}: expected one of {', '.join(map(repr, tags))}"
         )
