@@ -112,3 +112,24 @@ def test_workers_exit_when_the_campaign_process_is_killed(tmp_path) -> None:
     for p in alive:
         p.kill()
     assert not alive, f"{len(alive)} processes outlived the campaign by 10 s"
+
+
+def test_chunks_are_made_as_they_are_taken() -> None:
+    from itertools import islice
+
+    from robustarm.workflows.campaign.runner import chunks_of
+
+    huge = chunks_of(10**12, {1, 2}, 3)  # a list of it would not fit in any machine
+    assert list(islice(huge, 2)) == [(0, 3, 4), (5, 6, 7)]
+    assert list(chunks_of(7, {6}, 4)) == [(0, 1, 2, 3), (4, 5)]
+
+
+def test_a_campaign_too_large_for_memory_is_refused_when_read(tmp_path, monkeypatch) -> None:
+    path = tmp_path / "tiny.toml"
+    path.write_text(CAMPAIGN.replace("samples = 3", "samples = 1000000000"), encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"results table of 1,000,000,000 runs would need about"):
+        load_campaign(path)
+    monkeypatch.setenv("ROBUSTARM_MEMORY_LIMIT", "1 KiB")
+    path.write_text(CAMPAIGN, encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"over the limit of 1 KiB \(ROBUSTARM_MEMORY_LIMIT"):
+        load_campaign(path)

@@ -15,7 +15,7 @@ import threading
 import time
 import traceback
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -50,7 +50,7 @@ class Executor(Protocol):
         self,
         task: Task,
         campaign: Campaign,
-        chunks: Sequence[Chunk],
+        chunks: Iterable[Chunk],
         *,
         retries: int,
         on_done: OnDone,
@@ -118,32 +118,37 @@ class LocalExecutor:
         self,
         task: Task,
         campaign: Campaign,
-        chunks: Sequence[Chunk],
+        chunks: Iterable[Chunk],
         *,
         retries: int,
         on_done: OnDone,
         on_failed: OnFailed,
     ) -> None:
-        pending = deque(chunks)
-        attempts = dict.fromkeys(chunks, 0)
+        fresh = iter(chunks)  # made as they are taken: a huge campaign is never listed
+        pending: deque[Chunk] = deque()  # chunks to retry, before any fresh one
+        attempts: dict[Chunk, int] = {}
         running: dict[Future[list[Row]], Chunk] = {}
         pool = self._pool()
         breaks = finished = 0
 
         def retry_or_fail(chunk: Chunk, error: str) -> None:
-            attempts[chunk] += 1
+            attempts[chunk] = attempts.get(chunk, 0) + 1
             if attempts[chunk] > retries:
-                on_failed(chunk, attempts[chunk], error)
+                on_failed(chunk, attempts.pop(chunk), error)
             else:
                 pending.appendleft(chunk)
 
+        def take() -> Chunk | None:
+            return pending.popleft() if pending else next(fresh, None)
+
         try:
-            while pending or running:
+            chunk_or_none = take()
+            while chunk_or_none is not None or running:
                 # A bounded queue keeps memory flat for huge campaigns and lets a broken pool
                 # lose only the chunks that were actually in it.
-                while pending and len(running) < 2 * self.n_workers:
-                    chunk = pending.popleft()
-                    running[pool.submit(task, campaign, chunk)] = chunk
+                while chunk_or_none is not None and len(running) < 2 * self.n_workers:
+                    running[pool.submit(task, campaign, chunk_or_none)] = chunk_or_none
+                    chunk_or_none = take()
                 done, _ = wait(running, return_when=FIRST_COMPLETED)
                 broken = False
                 for future in done:
@@ -158,6 +163,7 @@ class LocalExecutor:
                         retry_or_fail(chunk, describe_error(exc))
                     else:
                         finished += 1
+                        attempts.pop(chunk, None)
                         on_done(chunk, rows)
                 if broken:
                     breaks += 1
@@ -169,6 +175,8 @@ class LocalExecutor:
                     running.clear()
                     pool.shutdown(wait=False, cancel_futures=True)
                     pool = self._pool()
+                if chunk_or_none is None:  # a retry may have come back after the last chunk
+                    chunk_or_none = take()
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
 
@@ -213,7 +221,7 @@ class DaskExecutor:
         self,
         task: Task,
         campaign: Campaign,
-        chunks: Sequence[Chunk],
+        chunks: Iterable[Chunk],
         *,
         retries: int,
         on_done: OnDone,
@@ -224,14 +232,28 @@ class DaskExecutor:
         with self._client() as client:
             # Sent once, not once per chunk.
             shared = client.scatter(campaign, broadcast=True)
-            futures = {
-                client.submit(task, shared, chunk, retries=retries, pure=False): chunk
-                for chunk in chunks
-            }
-            for future in as_completed(futures):
+            # A window of futures, not one per chunk: a huge campaign is never listed.
+            window = max(4, 2 * sum(client.nthreads().values()))
+            fresh = iter(chunks)
+            futures: dict[Any, Chunk] = {}
+
+            def submit() -> bool:
+                chunk = next(fresh, None)
+                if chunk is None:
+                    return False
+                future = client.submit(task, shared, chunk, retries=retries, pure=False)
+                futures[future] = chunk
+                completed.add(future)
+                return True
+
+            completed = as_completed()
+            while len(futures) < window and submit():
+                pass
+            for future in completed:
                 chunk = futures.pop(future)
                 if future.status == "error":
                     on_failed(chunk, retries + 1, describe_error(future.exception()))
                 else:
                     on_done(chunk, future.result())
                 future.release()
+                submit()

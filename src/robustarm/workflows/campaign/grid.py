@@ -16,6 +16,7 @@ from typing import Any
 from robustarm.config import ConfigError, load_table, parse_section, to_table
 from robustarm.config.builders import build
 from robustarm.experiments import bundled_experiments
+from robustarm.resources import check_memory
 from robustarm.workflows.campaign.distributions import Distribution
 from robustarm.workflows.campaign.overrides import apply, format_value, toml_literal
 from robustarm.workflows.campaign.resolved import Campaign, Cell, GridPoint
@@ -126,6 +127,7 @@ def expand(file: CampaignFile, *, source: str = "") -> Campaign:
             raise ConfigError(f"grid.{key}: is also sampled by a distribution; choose one")
     numeric = _cells(axes, file)
     points: list[GridPoint] = []
+    joints = 0
     for variant in variants:
         base_table = _variant_table(file, variant)
         var_axes = (*file.axes, *variant.axes)
@@ -156,8 +158,9 @@ def expand(file: CampaignFile, *, source: str = "") -> Campaign:
                 table=table,
                 distributions=tuple(dists),
             )
-            _check(point, file)
+            joints = max(joints, _check(point, file))
             points.append(point)
+    _check_table_memory(len(points) * file.samples, joints, len(axes) + len(targets))
     return Campaign(
         **file.settings(),
         axes=tuple(axes),
@@ -166,12 +169,31 @@ def expand(file: CampaignFile, *, source: str = "") -> Campaign:
     )
 
 
+# A results row: ids, grid and sampled values, then per joint the metrics of
+# robustarm.metrics (8 a joint) and a few scalars; Arrow and the summary's NumPy copies hold
+# about twice the 8 bytes of each cell.
+ROW_CELLS = (6, 8)  # (fixed cells, cells per joint)
+BYTES_PER_CELL = 16
+
+
+def _check_table_memory(n_runs: int, joints: int, columns: int) -> None:
+    cells = ROW_CELLS[0] + columns + ROW_CELLS[1] * joints
+    try:
+        check_memory(
+            f"the results table of {n_runs:,} runs",
+            float(n_runs) * cells * BYTES_PER_CELL,
+            "lower samples or the grid (or split the campaign into several)",
+        )
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+
+
 # The extreme variates a draw can take (sampling keeps u inside [margin, 1 − margin]).
 EDGES = (0.0, 1.0 - 1e-15)
 MAX_CORNERS = 64  # up to 6 distributions: every combination of their ends is built
 
 
-def _check(point: GridPoint, file: CampaignFile) -> None:
+def _check(point: GridPoint, file: CampaignFile) -> int:
     """ConfigError unless the point's experiment is valid at the middle of every distribution,
     at each end of each one (the others at their middle) and, for up to 6 distributions, at
     every corner (each at one of its ends): a draw that makes a parameter invalid — a negative
@@ -182,7 +204,7 @@ def _check(point: GridPoint, file: CampaignFile) -> None:
     middle = [0.5] * len(point.distributions)
     _, config = point_config(point, file.controller_model, middle, where)
     try:
-        build(config)
+        joints = build(config).plant.n
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None
     for i, dist in enumerate(point.distributions):
@@ -210,6 +232,7 @@ def _check(point: GridPoint, file: CampaignFile) -> None:
                     f"{where}: the draws can reach {values} together, where the experiment "
                     f"is invalid ({exc}); narrow the ranges"
                 ) from None
+    return joints
 
 
 def load_campaign(path: str | Path, overrides: Sequence[str] = ()) -> Campaign:

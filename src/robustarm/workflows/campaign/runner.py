@@ -9,6 +9,7 @@ and in failures.json; the other chunks' results stand, and ``resume=True`` retri
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,9 +47,19 @@ class CampaignOutcome:
         return self.n_done == self.n_runs
 
 
-def chunks_of(runs: list[int], size: int) -> list[Chunk]:
-    """Consecutive ``size``-run chunks of the sorted ``runs``."""
-    return [tuple(runs[i : i + size]) for i in range(0, len(runs), size)]
+def chunks_of(n_runs: int, done: set[int], size: int) -> Iterator[Chunk]:
+    """Consecutive ``size``-run chunks of the runs 0 .. n_runs − 1 not in ``done``, made as
+    they are asked for: a campaign of a billion runs starts at once, in constant memory."""
+    chunk: list[int] = []
+    for run in range(n_runs):
+        if run in done:
+            continue
+        chunk.append(run)
+        if len(chunk) == size:
+            yield tuple(chunk)
+            chunk = []
+    if chunk:
+        yield tuple(chunk)
 
 
 def run_campaign(
@@ -72,7 +83,6 @@ def run_campaign(
     executor = executor or LocalExecutor()
     executor.check()  # an unreachable cluster is refused before the folder is made
     done = storage.prepare(out_dir, campaign, resume=resume)
-    todo = [i for i in range(campaign.n_runs) if i not in done]
     failures: list[ChunkFailure] = []
     with tqdm(
         total=campaign.n_runs,
@@ -97,11 +107,11 @@ def run_campaign(
                 file=sys.stderr,
             )
 
-        if todo:
+        if len(done) < campaign.n_runs:
             executor.run(
                 run_chunk,
                 campaign,
-                chunks_of(todo, campaign.chunk_size),
+                chunks_of(campaign.n_runs, done, campaign.chunk_size),
                 retries=retries,
                 on_done=on_done,
                 on_failed=on_failed,
