@@ -9,6 +9,24 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+# The [controller] tables are the controller registry's (one entry per law); re-exported here.
+from robustarm.config.controllers import (
+    AdaptiveRhoConfig,
+    BoundRhoConfig,
+    ComputedTorqueConfig,
+    ConstantGainConfig,
+    ControllerConfig,
+    FixedRhoConfig,
+    NonlinearKdConfig,
+    NonlinearKpConfig,
+    PDGravityConfig,
+    PDPlusConfig,
+    RhoConfig,
+    RobustConfig,
+    SlidingModeConfig,
+    SlotineLiConfig,
+)
+
 # --- the schema -------------------------------------------------------------------------------
 
 
@@ -168,150 +186,6 @@ TrajectoryConfig = RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldCon
 
 
 @dataclass(frozen=True)
-class FixedRhoConfig:
-    type: Literal["fixed"]
-    value: float
-
-
-@dataclass(frozen=True)
-class BoundRhoConfig:
-    """ρ of eq. 3.34 from the bounds α, Q_M, Φ, B_M."""
-
-    type: Literal["bound"]
-    alpha: float
-    Q_M: float
-    Phi: float
-    B_M: float
-
-
-@dataclass(frozen=True)
-class AdaptiveRhoConfig:
-    """The seed's online ρ: ρ̇ = rate while V̇ > 0, with the options of docs/rho_laws.md.
-
-    dead_zone: adapt only while ‖z‖ >= dead_zone (‖z‖'s unit; e.g. epsilon); vdot_threshold:
-    only while V̇ > it; leakage σ [1/s]: ρ̇ = rate·[adapt] − σ(ρ − rho0); rho_max: the bound ρ
-    is clamped to (omitted: none). The defaults are the seed's law.
-    """
-
-    type: Literal["adaptive"]
-    rate: float
-    rho0: float = 0.0
-    dead_zone: float = 0.0
-    vdot_threshold: float = 0.0
-    leakage: float = 0.0
-    rho_max: float | None = None  # a TOML float must be finite, so "no bound" is no key
-
-
-RhoConfig = FixedRhoConfig | BoundRhoConfig | AdaptiveRhoConfig
-
-
-@dataclass(frozen=True)
-class ComputedTorqueConfig:
-    type: Literal["computed_torque"]
-    Kp: tuple[float, ...] | tuple[tuple[float, ...], ...]
-    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
-
-
-@dataclass(frozen=True)
-class RobustConfig:
-    """The robust unit-vector law of §3.2; P defaults to the identity."""
-
-    type: Literal["robust"]
-    Kp: tuple[float, ...] | tuple[tuple[float, ...], ...]
-    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
-    rho: RhoConfig
-    P: tuple[tuple[float, ...], ...] | None = None
-    epsilon: float = 0.0
-    vdot_source: Literal["plant_acceleration", "difference", "filtered_difference"] = (
-        "plant_acceleration"
-    )
-    vdot_filter_time: float = 0.005  # τ_f [s] of "filtered_difference" (RobustInverseDynamics')
-
-
-@dataclass(frozen=True)
-class ConstantGainConfig:
-    """A constant gain (linear PD+): a diagonal or a full symmetric matrix."""
-
-    type: Literal["constant"]
-    matrix: tuple[float, ...] | tuple[tuple[float, ...], ...]
-
-
-@dataclass(frozen=True)
-class NonlinearKpConfig:
-    """K_p,ii = k_i / (c_i + |q̃_i|) (eq. 3.98), plus constant off-diagonal terms (eq. 3.54)."""
-
-    type: Literal["nonlinear"]
-    k: tuple[float, ...] = (194.2, 74.3)
-    c: tuple[float, ...] = (0.2, 0.2)
-    off_diagonal: tuple[tuple[float, ...], ...] | None = None
-
-
-@dataclass(frozen=True)
-class NonlinearKdConfig:
-    """K_d,ii = h_i / ((r_i + |q̃_i|)(1 + s_i |q̃̇_i|)) (eq. 3.99)."""
-
-    type: Literal["nonlinear"]
-    h: tuple[float, ...] = (74.4, 7.6)
-    r: tuple[float, ...] = (0.5, 0.1)
-    s: tuple[float, ...] = (0.07, 0.07)
-
-
-@dataclass(frozen=True)
-class PDPlusConfig:
-    """The PD+ law of §3.3; the seed's nonlinear gains (eq. 3.98–3.99) by default."""
-
-    type: Literal["pd_plus"]
-    Kp: NonlinearKpConfig | ConstantGainConfig = field(
-        default_factory=lambda: NonlinearKpConfig(type="nonlinear")
-    )
-    Kd: NonlinearKdConfig | ConstantGainConfig = field(
-        default_factory=lambda: NonlinearKdConfig(type="nonlinear")
-    )
-
-
-@dataclass(frozen=True)
-class PDGravityConfig:
-    """PD with gravity compensation, u = K_P q̃ + K_D q̃̇ + ĝ(q) (a baseline)."""
-
-    type: Literal["pd_gravity"]
-    Kp: tuple[float, ...] | tuple[tuple[float, ...], ...]
-    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
-
-
-@dataclass(frozen=True)
-class SlidingModeConfig:
-    """Slotine's sliding mode with a saturation layer: s = q̃̇ + Λq̃, switching gains k, widths φ."""
-
-    type: Literal["sliding_mode"]
-    Lambda: tuple[float, ...]
-    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
-    k: tuple[float, ...]
-    phi: tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class SlotineLiConfig:
-    """Slotine–Li adaptive control with the model's regressor; Gamma : one gain per parameter;
-    torque_limit : the drives' limits [N·m] it knows, for anti-windup (default none)."""
-
-    type: Literal["slotine_li"]
-    Lambda: tuple[float, ...]
-    Kd: tuple[float, ...] | tuple[tuple[float, ...], ...]
-    Gamma: tuple[float, ...]
-    torque_limit: tuple[float, ...] = ()
-
-
-ControllerConfig = (
-    ComputedTorqueConfig
-    | RobustConfig
-    | PDPlusConfig
-    | PDGravityConfig
-    | SlidingModeConfig
-    | SlotineLiConfig
-)
-
-
-@dataclass(frozen=True)
 class SimulationConfig:
     """Sampled-data loop settings, SI units. q0, dq0 default to zeros."""
 
@@ -394,3 +268,40 @@ class ExperimentConfig:
     sensors: SensorsConfig | None = None
     actuators: ActuatorsConfig | None = None
     disturbance: DisturbanceConfig | None = None
+
+
+__all__ = [
+    "ActuatorsConfig",
+    "AdaptiveRhoConfig",
+    "AnalysisConfig",
+    "BodyConfig",
+    "BoundRhoConfig",
+    "ChainConfig",
+    "ChainJointConfig",
+    "ComputedTorqueConfig",
+    "ConstantGainConfig",
+    "ControllerConfig",
+    "DisturbanceConfig",
+    "ExperimentConfig",
+    "FixedRhoConfig",
+    "FrictionConfig",
+    "HoldConfig",
+    "ModelConfig",
+    "NonlinearKdConfig",
+    "NonlinearKpConfig",
+    "PDGravityConfig",
+    "PDPlusConfig",
+    "PayloadChangeConfig",
+    "PlantConfig",
+    "QuinticConfig",
+    "RaisedCosineConfig",
+    "RhoConfig",
+    "RobustConfig",
+    "SensorsConfig",
+    "SimulationConfig",
+    "SinusoidConfig",
+    "SlidingModeConfig",
+    "SlotineLiConfig",
+    "TrajectoryConfig",
+    "TreeChangeConfig",
+]

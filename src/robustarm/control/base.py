@@ -15,6 +15,45 @@ writes its outputs into arrays) which the law's object calls and the compiled lo
 there is one implementation of every law. Where a kernel needs the model or the plant it calls a
 :func:`~robustarm.kernels.boundary` below: here they call the objects, and the compiled engine
 substitutes versions over packed parameters.
+
+Checklists (docs/checklists.md has the same, with the reasons)
+---------------------------------------------------------------
+**A controller** is three files: the law, its registration, its test.
+
+1. The law, ``control/<name>.py``: a frozen dataclass holding the controller's model and its
+   gains, validated in ``__post_init__`` (:func:`as_gain_matrix` for K_P-like gains);
+   ``needs_plant_acceleration``; ``init(q0, dq0, ref0) -> state`` and
+   ``__call__(t, q, dq, ref, state, *, plant_acceleration=None) -> (tau, state)``, tau (n,).
+   Its state is a frozen dataclass and holds all its memory (an integral, a filter, ρ): the law
+   object never changes, so a run replays from any logged state. Every state field is logged
+   by name; mark scratch ``field(metadata={"log": False})``. The seed's symbols and equation
+   numbers in the docstrings.
+2. Its registration, one :class:`~robustarm.config.controllers.ControllerEntry` in
+   ``config/controllers.py``: the ``[controller]`` table as a frozen dataclass (``type:
+   Literal["<name>"]``, the keys with their units and defaults), ``build(table, model)`` and an
+   ``example`` table for the seed's two-link arm. The schema, the reader's messages,
+   ``build_controller`` and the conformance suite all read the registry; nothing else lists
+   controllers.
+3. Its test, ``tests/control/test_<name>.py``: the law's arithmetic against its equation on a
+   hand-made state. ``tests/control/test_conformance.py`` runs every registered controller
+   without being told (shapes, finiteness, determinism, frozen state, replay from a logged
+   state, the table's round trip through a file).
+
+A new law runs in the reference engine (``engine="auto"`` falls back by itself); a compiled
+form is a later, separate step in ``fast/packing.py`` and ``fast/compiled.py``.
+
+**A model family**: ``models/<family>/`` with an ``__init__.py`` that names its public API; a
+class that follows :class:`~robustarm.models.base.Model` (C in the Christoffel form, parameters a
+frozen dataclass in SI units); one :class:`~robustarm.models.registry.ModelFamily` in
+``models/registry.py`` whose examples exercise what the family can do (motors, payloads,
+prismatic joints), which ``tests/models/test_conformance.py`` checks (B symmetric positive
+definite, Ḃ − 2C skew, energy kept with τ = 0, forward ∘ inverse = identity); and a cross-check
+against an independent family in ``tests/models/test_<family>.py``.
+
+**A robot**: a loader and a :class:`~robustarm.models.robots.RobotInfo` in ``models/robots.py``
+(``robustarm robots``, ``plant.robot = "<name>"`` and the conformance suite pick it up), and,
+to bundle an experiment on it, a file in ``experiments/`` (tests/golden then needs its record
+extended, in a commit of its own).
 """
 
 from __future__ import annotations

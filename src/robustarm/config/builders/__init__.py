@@ -8,45 +8,18 @@ from typing import Any
 import numpy as np
 
 from robustarm.config import (
-    AdaptiveRhoConfig,
-    BoundRhoConfig,
-    ComputedTorqueConfig,
     ConfigError,
-    ConstantGainConfig,
     ExperimentConfig,
-    FixedRhoConfig,
     HoldConfig,
-    NonlinearKdConfig,
-    NonlinearKpConfig,
-    PDGravityConfig,
-    PDPlusConfig,
     QuinticConfig,
     RaisedCosineConfig,
-    RhoConfig,
     SinusoidConfig,
-    SlidingModeConfig,
-    SlotineLiConfig,
     TrajectoryConfig,
 )
 from robustarm.config.builders.conditions import build_plant, build_sensors
 from robustarm.config.builders.robot import build_model_set
-from robustarm.control import (
-    AdaptiveRho,
-    BoundRho,
-    ComputedTorque,
-    ConstantGain,
-    Controller,
-    FixedRho,
-    Gain,
-    NonlinearDerivativeGain,
-    NonlinearProportionalGain,
-    PDPlus,
-    RhoLaw,
-    RobustInverseDynamics,
-)
-from robustarm.control.pd_gravity import PDGravity
-from robustarm.control.sliding_mode import SlidingMode
-from robustarm.control.slotine_li import SlotineLi
+from robustarm.config.controllers import build_controller_from, build_gain, build_rho
+from robustarm.control import Controller
 from robustarm.models.base import Model
 from robustarm.options import check_options
 from robustarm.plant import Plant
@@ -78,65 +51,10 @@ def build_trajectory(config: TrajectoryConfig) -> Trajectory:
     raise AssertionError(config)
 
 
-def build_rho(config: RhoConfig) -> RhoLaw:
-    match config:
-        case FixedRhoConfig():
-            return FixedRho(config.value)
-        case BoundRhoConfig():
-            return BoundRho(alpha=config.alpha, Q_M=config.Q_M, Phi=config.Phi, B_M=config.B_M)
-        case AdaptiveRhoConfig():
-            try:
-                return AdaptiveRho(
-                    rate=config.rate,
-                    rho0=config.rho0,
-                    dead_zone=config.dead_zone,
-                    vdot_threshold=config.vdot_threshold,
-                    leakage=config.leakage,
-                    rho_max=float("inf") if config.rho_max is None else config.rho_max,
-                )
-            except ValueError as exc:  # AdaptiveRho names the field; the file's key is rho.<field>
-                raise ValueError(f"rho.{exc}") from None
-    raise AssertionError(config)
-
-
-def build_gain(config: NonlinearKpConfig | NonlinearKdConfig | ConstantGainConfig) -> Gain:
-    match config:
-        case ConstantGainConfig():
-            return ConstantGain(config.matrix)  # type: ignore[arg-type]
-        case NonlinearKpConfig():
-            return NonlinearProportionalGain(config.k, config.c, config.off_diagonal)
-        case NonlinearKdConfig():
-            return NonlinearDerivativeGain(config.h, config.r, config.s)
-    raise AssertionError(config)
-
-
 def build_controller(config: ExperimentConfig, model: Model) -> Controller:
-    c = config.controller
-    if isinstance(c, ComputedTorqueConfig):
-        return ComputedTorque(model, np.asarray(c.Kp), np.asarray(c.Kd))
-    if isinstance(c, PDPlusConfig):
-        return PDPlus(model, build_gain(c.Kp), build_gain(c.Kd))
-    if isinstance(c, PDGravityConfig):
-        return PDGravity(model, np.asarray(c.Kp), np.asarray(c.Kd))
-    if isinstance(c, SlidingModeConfig):
-        return SlidingMode(
-            model, np.asarray(c.Lambda), np.asarray(c.Kd), np.asarray(c.k), np.asarray(c.phi)
-        )
-    if isinstance(c, SlotineLiConfig):
-        return SlotineLi(
-            model, np.asarray(c.Lambda), np.asarray(c.Kd), np.asarray(c.Gamma), c.torque_limit
-        )
-    P = None if c.P is None else np.asarray(c.P)
-    return RobustInverseDynamics(
-        model,
-        np.asarray(c.Kp),
-        np.asarray(c.Kd),
-        build_rho(c.rho),
-        P=P,
-        epsilon=c.epsilon,
-        vdot_source=c.vdot_source,
-        vdot_filter_time=c.vdot_filter_time,
-    )
+    """The ``[controller]`` table's law on the controller's model, through the registry
+    (:mod:`robustarm.config.controllers`); ValueError naming the known types for another."""
+    return build_controller_from(config.controller, model)
 
 
 def build(config: ExperimentConfig) -> Experiment:
@@ -174,3 +92,13 @@ def build(config: ExperimentConfig) -> Experiment:
         raise ConfigError(f"simulation.{exc}") from None
     plant = build_plant(config, plant_model, after_change)
     return Experiment(config, plant, model, controller, trajectory, options)
+
+
+__all__ = [
+    "Experiment",
+    "build",
+    "build_controller",
+    "build_gain",
+    "build_rho",
+    "build_trajectory",
+]

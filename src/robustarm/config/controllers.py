@@ -1,0 +1,400 @@
+"""The registry of controllers a file can name: each ``[controller] type`` with its table, the
+function that builds the law from it and example tables for the conformance suite.
+
+This is the one list of controllers. The schema's ``ControllerConfig`` (what the reader accepts
+and names in its messages), :func:`robustarm.config.builders.build_controller` and
+``tests/control/test_conformance.py`` all read :data:`CONTROLLERS`; adding a controller is one
+:class:`ControllerEntry` here (the checklist is in :mod:`robustarm.control.base`).
+Each table is a frozen dataclass whose annotations the reader reads the TOML value as; the
+docstrings and comments give the units.
+"""
+
+from __future__ import annotations
+
+import typing
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal, Protocol, Union
+
+import numpy as np
+
+from robustarm.control.base import Controller
+from robustarm.control.computed_torque import ComputedTorque
+from robustarm.control.gains import (
+    ConstantGain,
+    Gain,
+    NonlinearDerivativeGain,
+    NonlinearProportionalGain,
+)
+from robustarm.control.pd_gravity import PDGravity
+from robustarm.control.pd_plus import PDPlus
+from robustarm.control.pid import PIDGravity
+from robustarm.control.rho import AdaptiveRho, BoundRho, FixedRho, RhoLaw
+from robustarm.control.robust import RobustInverseDynamics
+from robustarm.control.sliding_mode import SlidingMode
+from robustarm.control.slotine_li import SlotineLi
+from robustarm.models.base import Model
+
+Matrix = tuple[float, ...] | tuple[tuple[float, ...], ...]  # (n,) a diagonal, or (n, n)
+
+
+@dataclass(frozen=True)
+class ControllerEntry:
+    """One controller: ``table`` is its ``[controller]`` table (a frozen dataclass with
+    ``type: Literal[name]``), ``build(table, model)`` the law on the controller's model, and
+    ``examples`` tables for the seed's two-link arm that the conformance suite runs (one per
+    variant worth checking: each ρ law, each kind of gain)."""
+
+    name: str
+    table: type
+    build: Callable[[Any, Model], Controller]
+    examples: tuple[Any, ...]
+    description: str
+
+    def __post_init__(self) -> None:
+        tag = typing.get_args(typing.get_type_hints(self.table)["type"])
+        if tag != (self.name,):
+            raise TypeError(f"{self.table.__name__}.type is {tag}: expected ({self.name!r},)")
+        if not self.examples or not all(isinstance(e, self.table) for e in self.examples):
+            raise TypeError(f"{self.name}: expected at least one example {self.table.__name__}")
+
+
+# -- computed torque (§3.1) ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ComputedTorqueConfig:
+    type: Literal["computed_torque"]
+    Kp: Matrix
+    Kd: Matrix
+
+
+def _computed_torque(c: ComputedTorqueConfig, model: Model) -> Controller:
+    return ComputedTorque(model, np.asarray(c.Kp), np.asarray(c.Kd))
+
+
+# -- the robust law and its ρ (§3.2) -------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FixedRhoConfig:
+    type: Literal["fixed"]
+    value: float
+
+
+@dataclass(frozen=True)
+class BoundRhoConfig:
+    """ρ of eq. 3.34 from the bounds α, Q_M, Φ, B_M."""
+
+    type: Literal["bound"]
+    alpha: float
+    Q_M: float
+    Phi: float
+    B_M: float
+
+
+@dataclass(frozen=True)
+class AdaptiveRhoConfig:
+    """The seed's online ρ: ρ̇ = rate while V̇ > 0, with the options of docs/rho_laws.md.
+
+    dead_zone: adapt only while ‖z‖ >= dead_zone (‖z‖'s unit; e.g. epsilon); vdot_threshold:
+    only while V̇ > it; leakage σ [1/s]: ρ̇ = rate·[adapt] − σ(ρ − rho0); rho_max: the bound ρ
+    is clamped to (omitted: none). The defaults are the seed's law.
+    """
+
+    type: Literal["adaptive"]
+    rate: float
+    rho0: float = 0.0
+    dead_zone: float = 0.0
+    vdot_threshold: float = 0.0
+    leakage: float = 0.0
+    rho_max: float | None = None  # a TOML float must be finite, so "no bound" is no key
+
+
+RhoConfig = FixedRhoConfig | BoundRhoConfig | AdaptiveRhoConfig
+
+
+@dataclass(frozen=True)
+class RobustConfig:
+    """The robust unit-vector law of §3.2; P defaults to the identity."""
+
+    type: Literal["robust"]
+    Kp: Matrix
+    Kd: Matrix
+    rho: RhoConfig
+    P: tuple[tuple[float, ...], ...] | None = None
+    epsilon: float = 0.0
+    vdot_source: Literal["plant_acceleration", "difference", "filtered_difference"] = (
+        "plant_acceleration"
+    )
+    vdot_filter_time: float = 0.005  # τ_f [s] of "filtered_difference" (RobustInverseDynamics')
+
+
+def build_rho(config: RhoConfig) -> RhoLaw:
+    match config:
+        case FixedRhoConfig():
+            return FixedRho(config.value)
+        case BoundRhoConfig():
+            return BoundRho(alpha=config.alpha, Q_M=config.Q_M, Phi=config.Phi, B_M=config.B_M)
+        case AdaptiveRhoConfig():
+            try:
+                return AdaptiveRho(
+                    rate=config.rate,
+                    rho0=config.rho0,
+                    dead_zone=config.dead_zone,
+                    vdot_threshold=config.vdot_threshold,
+                    leakage=config.leakage,
+                    rho_max=float("inf") if config.rho_max is None else config.rho_max,
+                )
+            except ValueError as exc:  # AdaptiveRho names the field; the file's key is rho.<field>
+                raise ValueError(f"rho.{exc}") from None
+    raise AssertionError(config)
+
+
+def _robust(c: RobustConfig, model: Model) -> Controller:
+    return RobustInverseDynamics(
+        model,
+        np.asarray(c.Kp),
+        np.asarray(c.Kd),
+        build_rho(c.rho),
+        P=None if c.P is None else np.asarray(c.P),
+        epsilon=c.epsilon,
+        vdot_source=c.vdot_source,
+        vdot_filter_time=c.vdot_filter_time,
+    )
+
+
+# -- PD+ (§3.3) ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ConstantGainConfig:
+    """A constant gain (linear PD+): a diagonal or a full symmetric matrix."""
+
+    type: Literal["constant"]
+    matrix: Matrix
+
+
+@dataclass(frozen=True)
+class NonlinearKpConfig:
+    """K_p,ii = k_i / (c_i + |q̃_i|) (eq. 3.98), plus constant off-diagonal terms (eq. 3.54)."""
+
+    type: Literal["nonlinear"]
+    k: tuple[float, ...] = (194.2, 74.3)
+    c: tuple[float, ...] = (0.2, 0.2)
+    off_diagonal: tuple[tuple[float, ...], ...] | None = None
+
+
+@dataclass(frozen=True)
+class NonlinearKdConfig:
+    """K_d,ii = h_i / ((r_i + |q̃_i|)(1 + s_i |q̃̇_i|)) (eq. 3.99)."""
+
+    type: Literal["nonlinear"]
+    h: tuple[float, ...] = (74.4, 7.6)
+    r: tuple[float, ...] = (0.5, 0.1)
+    s: tuple[float, ...] = (0.07, 0.07)
+
+
+@dataclass(frozen=True)
+class PDPlusConfig:
+    """The PD+ law of §3.3; the seed's nonlinear gains (eq. 3.98–3.99) by default."""
+
+    type: Literal["pd_plus"]
+    Kp: NonlinearKpConfig | ConstantGainConfig = field(
+        default_factory=lambda: NonlinearKpConfig(type="nonlinear")
+    )
+    Kd: NonlinearKdConfig | ConstantGainConfig = field(
+        default_factory=lambda: NonlinearKdConfig(type="nonlinear")
+    )
+
+
+def build_gain(config: NonlinearKpConfig | NonlinearKdConfig | ConstantGainConfig) -> Gain:
+    match config:
+        case ConstantGainConfig():
+            return ConstantGain(config.matrix)  # type: ignore[arg-type]
+        case NonlinearKpConfig():
+            return NonlinearProportionalGain(config.k, config.c, config.off_diagonal)
+        case NonlinearKdConfig():
+            return NonlinearDerivativeGain(config.h, config.r, config.s)
+    raise AssertionError(config)
+
+
+def _pd_plus(c: PDPlusConfig, model: Model) -> Controller:
+    return PDPlus(model, build_gain(c.Kp), build_gain(c.Kd))
+
+
+# -- the baselines -------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PDGravityConfig:
+    """PD with gravity compensation, u = K_P q̃ + K_D q̃̇ + ĝ(q) (a baseline)."""
+
+    type: Literal["pd_gravity"]
+    Kp: Matrix
+    Kd: Matrix
+
+
+def _pd_gravity(c: PDGravityConfig, model: Model) -> Controller:
+    return PDGravity(model, np.asarray(c.Kp), np.asarray(c.Kd))
+
+
+@dataclass(frozen=True)
+class SlidingModeConfig:
+    """Slotine's sliding mode with a saturation layer: s = q̃̇ + Λq̃, switching gains k, widths φ."""
+
+    type: Literal["sliding_mode"]
+    Lambda: tuple[float, ...]
+    Kd: Matrix
+    k: tuple[float, ...]
+    phi: tuple[float, ...]
+
+
+def _sliding_mode(c: SlidingModeConfig, model: Model) -> Controller:
+    return SlidingMode(
+        model, np.asarray(c.Lambda), np.asarray(c.Kd), np.asarray(c.k), np.asarray(c.phi)
+    )
+
+
+@dataclass(frozen=True)
+class SlotineLiConfig:
+    """Slotine–Li adaptive control with the model's regressor; Gamma : one gain per parameter;
+    torque_limit : the drives' limits [N·m] it knows, for anti-windup (default none)."""
+
+    type: Literal["slotine_li"]
+    Lambda: tuple[float, ...]
+    Kd: Matrix
+    Gamma: tuple[float, ...]
+    torque_limit: tuple[float, ...] = ()
+
+
+def _slotine_li(c: SlotineLiConfig, model: Model) -> Controller:
+    return SlotineLi(
+        model, np.asarray(c.Lambda), np.asarray(c.Kd), np.asarray(c.Gamma), c.torque_limit
+    )
+
+
+@dataclass(frozen=True)
+class PIDGravityConfig:
+    """PID with gravity compensation, u = K_P q̃ + K_I ∫q̃ dt + K_D q̃̇ + ĝ(q) (a baseline);
+    Ki may be zero (then it is PD with gravity compensation)."""
+
+    type: Literal["pid_gravity"]
+    Kp: Matrix
+    Ki: Matrix
+    Kd: Matrix
+
+
+def _pid_gravity(c: PIDGravityConfig, model: Model) -> Controller:
+    return PIDGravity(model, np.asarray(c.Kp), np.asarray(c.Ki), np.asarray(c.Kd))
+
+
+# -- the registry --------------------------------------------------------------------------------
+
+_KP, _KD = (49.0, 68.0), (15.0, 28.0)  # the seed's gains of §3.2.2, for the examples
+
+CONTROLLERS: dict[str, ControllerEntry] = {
+    entry.name: entry
+    for entry in (
+        ControllerEntry(
+            "computed_torque",
+            ComputedTorqueConfig,
+            _computed_torque,
+            (ComputedTorqueConfig("computed_torque", _KP, _KD),),
+            "inverse dynamics on the controller's model, eq. 3.5–3.11",
+        ),
+        ControllerEntry(
+            "robust",
+            RobustConfig,
+            _robust,
+            (
+                RobustConfig("robust", _KP, _KD, FixedRhoConfig("fixed", 16.0)),
+                RobustConfig("robust", _KP, _KD, BoundRhoConfig("bound", 0.3, 5.0, 100.0, 0.2)),
+                RobustConfig("robust", _KP, _KD, AdaptiveRhoConfig("adaptive", 1000.0)),
+                RobustConfig(
+                    "robust",
+                    _KP,
+                    _KD,
+                    AdaptiveRhoConfig("adaptive", 15.0),
+                    vdot_source="difference",
+                ),
+                RobustConfig(
+                    "robust", _KP, _KD, AdaptiveRhoConfig("adaptive", 1000.0), epsilon=0.07
+                ),
+            ),
+            "the unit-vector law w = ρ z/‖z‖ with fixed, bound-based or online ρ, §3.2",
+        ),
+        ControllerEntry(
+            "pd_plus",
+            PDPlusConfig,
+            _pd_plus,
+            (
+                PDPlusConfig("pd_plus"),
+                PDPlusConfig(
+                    "pd_plus",
+                    ConstantGainConfig("constant", _KP),
+                    ConstantGainConfig("constant", _KD),
+                ),
+            ),
+            "PD+ with the seed's nonlinear gains, §3.3",
+        ),
+        ControllerEntry(
+            "pd_gravity",
+            PDGravityConfig,
+            _pd_gravity,
+            (PDGravityConfig("pd_gravity", (2500.0, 1000.0), (500.0, 200.0)),),
+            "PD with gravity compensation (a baseline)",
+        ),
+        ControllerEntry(
+            "sliding_mode",
+            SlidingModeConfig,
+            _sliding_mode,
+            (
+                SlidingModeConfig(
+                    "sliding_mode", (5.0, 5.0), (500.0, 200.0), (300.0, 100.0), (0.2, 0.2)
+                ),
+            ),
+            "sliding mode with a saturation layer (a baseline)",
+        ),
+        ControllerEntry(
+            "slotine_li",
+            SlotineLiConfig,
+            _slotine_li,
+            (SlotineLiConfig("slotine_li", (5.0, 5.0), (500.0, 200.0), (50.0,) * 8),),
+            "Slotine–Li adaptive control on the model's regressor (a baseline)",
+        ),
+        ControllerEntry(
+            "pid_gravity",
+            PIDGravityConfig,
+            _pid_gravity,
+            (PIDGravityConfig("pid_gravity", (2500.0, 1000.0), (500.0, 200.0), (500.0, 200.0)),),
+            "PID with gravity compensation (a baseline)",
+        ),
+    )
+}
+
+
+class ControllerTable(Protocol):
+    """What every ``[controller]`` table has (for the type checker; the reader uses the union)."""
+
+    @property
+    def type(self) -> str: ...
+
+
+if TYPE_CHECKING:
+    ControllerConfig = ControllerTable
+else:  # the tables of the registry, as the tagged union the reader picks from by ``type``
+    ControllerConfig = Union[tuple(entry.table for entry in CONTROLLERS.values())]  # noqa: UP007
+
+
+def build_controller_from(table: Any, model: Model) -> Controller:
+    """The law ``table`` describes on the controller's ``model``; ValueError for a table whose
+    type is not registered, naming the registered ones."""
+    name = getattr(table, "type", None)
+    entry = CONTROLLERS.get(name) if isinstance(name, str) else None
+    if entry is None or not isinstance(table, entry.table):
+        raise ValueError(
+            f"type = {name!r}: unknown controller; expected one of "
+            + ", ".join(map(repr, CONTROLLERS))
+        )
+    return entry.build(table, model)
