@@ -26,6 +26,7 @@ def robustarm(*args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.slow
 def test_help() -> None:
     out = robustarm("campaign", "--help")
     assert out.returncode == 0, out.stderr
@@ -33,6 +34,7 @@ def test_help() -> None:
         assert words in out.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("text", "words"),
     [
@@ -89,6 +91,7 @@ def test_bad_campaign_files_exit_2_with_the_reason(tmp_path, text, words) -> Non
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_bad_arguments_exit_2(tmp_path) -> None:
     for args, words in (
         (["campaign", "summary", str(tmp_path)], "not a campaign folder"),
@@ -100,6 +103,7 @@ def test_bad_arguments_exit_2(tmp_path) -> None:
         assert out.returncode == 2 and words in out.stderr, (args, out.stderr)
 
 
+@pytest.mark.slow
 def test_run_then_summary(tmp_path) -> None:
     path = tmp_path / "good.toml"
     sweep = '[grid]\n"distributions.m_l2.percent" = [10, 20]\n"simulation.substeps" = [1, 2]\n'
@@ -116,6 +120,7 @@ def test_run_then_summary(tmp_path) -> None:
     assert (tmp_path / "c" / "summary" / "late_error.png").is_file()
 
 
+@pytest.mark.slow
 def test_set_overrides_campaign_keys_and_is_recorded(tmp_path) -> None:
     path = tmp_path / "good.toml"
     path.write_text(GOOD, encoding="utf-8")
@@ -136,6 +141,8 @@ def test_set_replaces_a_grid_axis_written_as_a_dotted_key(tmp_path) -> None:
 
     path = tmp_path / "grid.toml"
     path.write_text(GOOD + '[grid]\n"controller.Kp" = [[49, 68], [100, 100]]\n', encoding="utf-8")
-    assert len(load_campaign(path).points) == 2
-    one = load_campaign(path, ("grid.controller.Kp=[[49, 68]]",))
-    assert len(one.points) == 1
+    both = load_campaign(path).points
+    assert [p.table["controller"]["Kp"] for p in both] == [[49, 68], [100, 100]]
+    one = load_campaign(path, ("grid.controller.Kp=[[100, 100]]",)).points
+    assert [p.values for p in one] == [(("controller.Kp", [100, 100]),)]  # replaced, not merged
+    assert one[0].table["controller"]["Kp"] == [100, 100]

@@ -22,6 +22,7 @@ def robustarm(*args: str, cwd: Path | None = None) -> subprocess.CompletedProces
     )
 
 
+@pytest.mark.slow
 def test_help_everywhere() -> None:
     for command in ([], ["run"], ["reproduce"], ["info"]):
         out = robustarm(*command, "--help")
@@ -29,6 +30,7 @@ def test_help_everywhere() -> None:
         assert "usage: robustarm" in out.stdout
 
 
+@pytest.mark.slow
 def test_run_writes_the_run_folder(tmp_path) -> None:
     out = robustarm(
         "run",
@@ -64,6 +66,7 @@ def test_run_writes_the_run_folder(tmp_path) -> None:
     assert json.loads((tmp_path / "again" / "metrics.json").read_text()) == metrics
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("args", "words"),
     [
@@ -83,6 +86,7 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, words) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_missing_file_and_unknown_figure(tmp_path) -> None:
     out = robustarm("run", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "x"))
     assert out.returncode == 2 and "cannot read" in out.stderr
@@ -91,6 +95,7 @@ def test_missing_file_and_unknown_figure(tmp_path) -> None:
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_refuses_to_overwrite_a_foreign_folder(tmp_path) -> None:
     (tmp_path / "mine").mkdir()
     (tmp_path / "mine" / "thesis.tex").write_text("precious")
@@ -106,6 +111,7 @@ def test_refuses_to_overwrite_a_foreign_folder(tmp_path) -> None:
     assert (tmp_path / "mine" / "thesis.tex").read_text() == "precious"
 
 
+@pytest.mark.slow
 def test_info_prints_q_and_properties() -> None:
     out = robustarm("info", "seed_adaptive_k1000")
     assert out.returncode == 0, out.stderr
@@ -113,6 +119,7 @@ def test_info_prints_q_and_properties() -> None:
     assert "eigenvalues of H̃" in out.stdout
 
 
+@pytest.mark.slow
 def test_reproduce_list_and_one_figure(tmp_path) -> None:
     listing = robustarm("reproduce", "--list")
     assert listing.returncode == 0
@@ -126,6 +133,7 @@ def test_reproduce_list_and_one_figure(tmp_path) -> None:
     assert "late RMS e" in out.stdout and "fig3_2" in out.stdout
 
 
+@pytest.mark.slow
 def test_info_prints_the_bounds_and_theorem1_for_pd_plus() -> None:
     out = robustarm("info", "seed_pdplus_payload")
     assert out.returncode == 0, out.stderr
@@ -136,6 +144,7 @@ def test_info_prints_the_bounds_and_theorem1_for_pd_plus() -> None:
     assert "condition fails: k_d1" in weak.stdout
 
 
+@pytest.mark.slow
 def test_reproduce_a_comparison_figure(tmp_path) -> None:
     out = robustarm("reproduce", "fig3_18", "--out", str(tmp_path / "out"))
     assert out.returncode == 0, out.stderr
@@ -146,6 +155,7 @@ def test_reproduce_a_comparison_figure(tmp_path) -> None:
         assert (folder / run / "metrics.json").is_file()
 
 
+@pytest.mark.slow
 def test_robots_lists_the_built_in_robots() -> None:
     out = robustarm("robots")
     assert out.returncode == 0, out.stderr
@@ -154,6 +164,7 @@ def test_robots_lists_the_built_in_robots() -> None:
         assert f" {joints} " in line
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("experiment", ["panda_robust", "ur5_computed_torque", "seed_scara_k1000"])
 def test_tree_robots_run_from_the_cli(tmp_path, experiment: str) -> None:
     out = robustarm(
@@ -164,6 +175,7 @@ def test_tree_robots_run_from_the_cli(tmp_path, experiment: str) -> None:
     assert metrics["diverged"] is False
 
 
+@pytest.mark.slow
 def test_missing_or_malformed_urdf_exits_2_naming_the_file(tmp_path) -> None:
     experiment = tmp_path / "urdf.toml"
     experiment.write_text(
@@ -178,6 +190,7 @@ def test_missing_or_malformed_urdf_exits_2_naming_the_file(tmp_path) -> None:
     assert not (tmp_path / "run").exists()
 
 
+@pytest.mark.slow
 def test_out_may_not_be_the_current_folder(tmp_path) -> None:
     (tmp_path / "keep.txt").write_text("mine")
     out = robustarm(
@@ -187,6 +200,7 @@ def test_out_may_not_be_the_current_folder(tmp_path) -> None:
     assert (tmp_path / "keep.txt").read_text() == "mine"
 
 
+@pytest.mark.slow
 def test_reproduce_refuses_a_foreign_output_folder(tmp_path) -> None:
     site = tmp_path / "site"
     site.mkdir()

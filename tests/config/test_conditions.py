@@ -142,6 +142,7 @@ def test_bad_simulation_options_name_the_key(tmp_path, override: str, key: str) 
         load_experiment(_write(tmp_path, BASE), (override,))
 
 
+@pytest.mark.slow
 def test_the_cli_exits_2_on_a_bad_condition(tmp_path) -> None:
     out = subprocess.run(
         [
@@ -163,6 +164,7 @@ def test_the_cli_exits_2_on_a_bad_condition(tmp_path) -> None:
     assert "actuators.torque_limit" in out.stderr
 
 
+@pytest.mark.slow
 def test_seed_noisy_runs_under_its_limits() -> None:
     config = load_experiment(bundled_experiments()["seed_noisy"], ("simulation.t_final=0.5",))
     experiment, result = run_experiment(config)

@@ -26,6 +26,7 @@ def test_split_regressor_gives_b_a_plus_c_v_plus_g(rng) -> None:
         np.testing.assert_allclose(Y @ arm.parameter_vector(), expected, rtol=1e-12, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_pd_with_exact_gravity_compensation_settles_on_a_set_point() -> None:
     arm = TwoLinkArm()
     r = simulate(
@@ -34,6 +35,7 @@ def test_pd_with_exact_gravity_compensation_settles_on_a_set_point() -> None:
     assert np.abs(r.e[-1]).max() < 1e-3 and np.abs(r.dq[-1]).max() < 1e-2
 
 
+@pytest.mark.slow
 def test_sliding_mode_reaches_its_boundary_layer() -> None:
     plant, wrong = Plant(TwoLinkArm()), TwoLinkArm().replace(a1=0.5, a2=0.7)
     c = SlidingMode(wrong, [5.0, 5.0], [500, 200], [300.0, 100.0], [0.2, 0.2])
@@ -50,6 +52,7 @@ def _seed_reference(config):
     return build(config).trajectory
 
 
+@pytest.mark.slow
 def test_slotine_li_beats_computed_torque_on_the_wrong_model() -> None:
     late = {}
     for name in ("seed_ct_uncertain", "seed_slotine_li"):
@@ -64,6 +67,7 @@ def _robustarm(*args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.slow
 def test_compare_writes_one_table_and_overlays(tmp_path) -> None:
     out = _robustarm(
         "compare",
@@ -100,6 +104,7 @@ def test_compare_refuses_different_conditions() -> None:
         check_comparable([ideal, limited])
 
 
+@pytest.mark.slow
 def test_compare_refuses_different_plants(tmp_path) -> None:
     out = _robustarm(
         "compare", "seed_ct_uncertain", "seed_ct_big_gains", "--out", str(tmp_path / "cmp")
@@ -109,9 +114,11 @@ def test_compare_refuses_different_plants(tmp_path) -> None:
 
 
 def test_a_run_folders_own_config_compares_with_its_experiment(tmp_path) -> None:
+    """A run folder's config.toml spells out every plant parameter the experiment left to its
+    defaults, and still compares equal to it; one changed number in it does not."""
     import dataclasses
 
-    from robustarm.config import dump_experiment
+    from robustarm.config import ConfigError, dump_experiment
     from robustarm.config.builders import build
     from robustarm.workflows.compare import check_comparable
     from robustarm.workflows.run import resolved_config
@@ -120,7 +127,15 @@ def test_a_run_folders_own_config_compares_with_its_experiment(tmp_path) -> None
     resolved = dataclasses.replace(resolved_config(build(config)), name="again")
     path = tmp_path / "config.toml"
     path.write_text(dump_experiment(resolved), encoding="utf-8")
-    check_comparable([config, load_experiment(path)])  # every parameter written out: still equal
+    again = load_experiment(path)
+    assert again == resolved  # the file reads back as what was written
+    assert not config.plant.params and again.plant.params["m_l2"] == 50.0  # written out
+    check_comparable([config, again])  # raises ConfigError if any shared section differs
+    heavier = dataclasses.replace(
+        again, plant=dataclasses.replace(again.plant, params={**again.plant.params, "m_l2": 51.0})
+    )
+    with pytest.raises(ConfigError, match=r"differs from 'seed_ct_uncertain' in \[plant\]"):
+        check_comparable([config, heavier])
 
 
 COMPARISON = """
@@ -133,6 +148,7 @@ controller = { type = "pd_gravity", Kp = [400, 400], Kd = [40, 40] }
 """
 
 
+@pytest.mark.slow
 def test_compare_runs_the_points_of_a_campaign_file(tmp_path) -> None:
     from robustarm.config import ConfigError
     from robustarm.workflows.compare import variant_configs
@@ -172,6 +188,7 @@ def test_the_shipped_noisy_comparison_compares_laws_and_baselines() -> None:
     assert configs[0].sensors is not None
 
 
+@pytest.mark.slow
 def test_slotine_li_on_the_panda_beats_computed_torque() -> None:
     """Slotine–Li with Pinocchio's regressor on the Panda, the same wrong model (masses and
     inertias 20 % high, an unknown 1 kg payload) as computed torque."""
@@ -184,6 +201,7 @@ def test_slotine_li_on_the_panda_beats_computed_torque() -> None:
     assert late["panda_slotine_li"] < 0.2 * late["panda_computed_torque"], late
 
 
+@pytest.mark.slow
 def test_slotine_li_anti_windup_keeps_tracking_under_torque_limits() -> None:
     """Without it π̂ winds up while the drives saturate and the arm is lost; holding π̂ while
     the computed torque exceeds the known limits keeps the error small (seed_noisy: noise,

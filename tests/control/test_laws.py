@@ -1,8 +1,8 @@
-"""Controller conformance (shapes, determinism, state round-trip) and the laws' arithmetic."""
+"""The laws' arithmetic: computed torque, the unit vector and its boundary layer, the ρ laws,
+V̇ from the plant's acceleration (the conformance suite of every controller is in
+test_conformance.py)."""
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 import pytest
@@ -13,7 +13,6 @@ from robustarm.control import (
     ComputedTorque,
     FixedRho,
     RobustInverseDynamics,
-    logged_signals,
     unit_vector_term,
 )
 from robustarm.models import TwoLinkArm, inverse_dynamics
@@ -21,53 +20,7 @@ from robustarm.plant import Plant
 from robustarm.trajectories import seed_reference
 
 MODEL = TwoLinkArm().replace(a1=0.5, a2=0.7)
-CONTROLLERS = {
-    "computed_torque": ComputedTorque(MODEL, [49, 68], [15, 28]),
-    "fixed": RobustInverseDynamics(MODEL, [49, 68], [15, 28], FixedRho(16)),
-    "bound": RobustInverseDynamics(MODEL, [49, 68], [15, 28], BoundRho(0.3, 5.0, 100.0, 0.2)),
-    "adaptive": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000)),
-    "adaptive_difference": RobustInverseDynamics(
-        MODEL, [49, 68], [15, 28], AdaptiveRho(15), vdot_source="difference"
-    ),
-    "layer": RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000), epsilon=0.07),
-}
 PLANT = Plant(TwoLinkArm())
-
-
-def _oracle(q, dq):
-    return lambda tau: PLANT.acceleration(q, dq, tau)
-
-
-def _drive(controller, steps: int = 5):
-    ref_fn = seed_reference()
-    q, dq = np.array([0.1, 0.2]), np.array([0.0, -0.3])
-    state = controller.init(q, dq, ref_fn(0.0))
-    taus, states = [], []
-    for k in range(steps):
-        t = k * 1e-3
-        oracle = _oracle(q, dq) if controller.needs_plant_acceleration else None
-        tau, state = controller(t, q, dq, ref_fn(t), state, plant_acceleration=oracle)
-        taus.append(tau)
-        states.append(state)
-        q, dq = q + 1e-3 * dq, dq + 1e-3 * PLANT.acceleration(q, dq, tau)
-    return taus, states
-
-
-@pytest.mark.parametrize("name", CONTROLLERS)
-def test_shapes_determinism_and_state(name: str) -> None:
-    controller = CONTROLLERS[name]
-    taus, states = _drive(controller)
-    taus2, states2 = _drive(controller)
-    for tau, tau2 in zip(taus, taus2, strict=True):
-        assert tau.shape == (2,) and np.all(np.isfinite(tau))
-        np.testing.assert_array_equal(tau, tau2)
-    # The state is an immutable value: logging it and replaying from it is exact.
-    assert dataclasses.is_dataclass(states[-1])
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        states[-1].__setattr__(next(iter(logged_signals(states[-1]))), 0)
-    for a, b in zip(states, states2, strict=True):
-        for key, value in logged_signals(a).items():
-            np.testing.assert_array_equal(value, logged_signals(b)[key])
 
 
 def test_computed_torque_is_inverse_dynamics_of_y() -> None:
@@ -106,7 +59,7 @@ def test_rho_laws() -> None:
 
 
 def test_vdot_from_plant_acceleration_matches_the_definition() -> None:
-    c = CONTROLLERS["adaptive"]
+    c = RobustInverseDynamics(MODEL, [49, 68], [15, 28], AdaptiveRho(1000))
     ref_fn = seed_reference()
     q, dq = np.array([0.1, 0.2]), np.array([0.3, -0.3])
     state = c.init(q, dq, ref_fn(0.0))

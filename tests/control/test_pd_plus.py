@@ -75,6 +75,7 @@ def test_christoffel_constant_matches_a_direct_search(rng) -> None:
     assert kc.max_symbol == pytest.approx(26.0, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_mismatch_bounds_for_a_payload_error() -> None:
     plant, model = TwoLinkArm().with_payload(1.0), TwoLinkArm().with_payload(0.5)
     q = configuration_samples(2, 73)

@@ -199,6 +199,7 @@ def _close(a, b, tol: float = 1e-10) -> None:
     np.testing.assert_array_less(np.abs(a - b), tol * max(1.0, float(np.abs(b).max())) + 1e-300)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", COMPARED)
 def test_compiled_equals_reference_with_each_option(seed_case, name: str) -> None:
     changes = COMPARED[name]
@@ -331,6 +332,7 @@ def test_the_cli_exits_2_on_a_bad_value(tmp_path, capsys) -> None:
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_leakage_lets_rho_come_down_once_the_model_is_exact() -> None:
     """A 20 kg payload the controller's model does not know is dropped at t = 5 s (a
     PayloadChange to the bare arm, which is the model): from then on the model is exact.

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.py"))
+EXAMPLES = sorted((Path(__file__).parents[2] / "examples").glob("*.py"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
 def test_example_runs(script: Path, tmp_path) -> None:
     out = subprocess.run(
@@ -22,7 +24,10 @@ def test_example_runs(script: Path, tmp_path) -> None:
     )
     assert out.returncode == 0, out.stderr
     assert "late max |e|" in out.stdout
+    # The numbers it prints are numbers: no run diverged into nan or inf.
+    assert not re.search(r"\b(nan|inf)\b", out.stdout, re.IGNORECASE), out.stdout
+    assert "diverged" not in out.stdout, out.stdout
 
 
 def test_there_are_examples() -> None:
-    assert len(EXAMPLES) >= 3
+    assert {p.name for p in EXAMPLES} >= {"quickstart.py", "from_a_toml_file.py", "real_arm.py"}

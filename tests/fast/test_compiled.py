@@ -97,6 +97,7 @@ def _both(plant, controller, trajectory, **options):
     return fast, ref
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", TWO_LINK)
 def test_two_link_compiled_equals_reference(name: str) -> None:
     controller, t_final = TWO_LINK[name]
@@ -106,6 +107,7 @@ def test_two_link_compiled_equals_reference(name: str) -> None:
     _same_run(auto, fast, 0.0)  # "auto" took the compiled path
 
 
+@pytest.mark.slow
 def test_friction_substeps_and_initial_state() -> None:
     friction = Friction(viscous=(2.0, 1.0), coulomb=(0.5, 0.3))
     plant = Plant(TwoLinkArm(joint_friction=friction))
@@ -147,6 +149,7 @@ SCARA = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SCARA)
 def test_scara_compiled_equals_reference(name: str) -> None:
     fast, ref = _both(Plant(SCARA_REAL), SCARA[name], SCARA_REF, t_final=2.0)
@@ -160,6 +163,7 @@ def test_scara_unit_vector_law_before_it_chatters() -> None:
     _same_run(fast, ref)
 
 
+@pytest.mark.slow
 def test_unit_vector_law_amplifies_the_last_bit() -> None:
     """The reference loop against itself from q0 a few ulps apart (of q̃(0) = π/2): the gap
     grows past 1e-8 in 1.5 s, as the gap between the two engines does, so no implementation
@@ -239,7 +243,7 @@ def test_every_kernel_primitive_and_boundary_is_known_to_the_compiled_engine() -
     assert {"computed_torque_law", "robust_law", "pd_plus_law", "mass_matrix_into"} <= names
     assert set(compiled._SUBSTITUTES) == set(ops.BOUNDARIES)
     files = {p.name for p in compiled.source_files()}
-    assert {"two_link.py", "scara_closed_form.py", "robust.py", "rho.py", "ops.py"} <= files
+    assert {"two_link.py", "scara.py", "robust.py", "rho.py", "kernels.py"} <= files
 
 
 @pytest.mark.parametrize("name", ["sub", "add", "matvec", "matvec_add", "dot", "norm", "scale"])

@@ -38,6 +38,10 @@ from robustarm.models.tree.model import PinocchioModel  # noqa: E402
 from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy  # noqa: E402
 from robustarm.trajectories import Sinusoid  # noqa: E402
 
+# Every test here compiles the tree recursions with numba on first use (15–35 s): the full
+# suite's, not the edit loop's.
+pytestmark = pytest.mark.slow
+
 TOLERANCE = 1e-10
 OPTIONS = compiled.OPTIONS  # the compiled loop's own options (no NRT)
 

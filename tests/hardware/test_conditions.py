@@ -142,6 +142,7 @@ def test_disturbance_enters_as_an_additive_torque() -> None:
         Disturbance(amplitude=(1.0, 1.0))
 
 
+@pytest.mark.slow
 def test_all_off_is_bit_identical_to_the_ideal_run() -> None:
     off = Plant(ARM, actuators=Actuators(), disturbance=Disturbance(constant=(0.0, 0.0)))
     assert off.conditions == ()

@@ -1,4 +1,5 @@
-"""Model properties of §2.1–2.2, checked on random states, and the conformance suite."""
+"""The closed-form two-link arm (§2.2): its properties of §2.1–2.2 on random states (the
+conformance checks of every model are in test_conformance.py)."""
 
 from __future__ import annotations
 
@@ -15,37 +16,6 @@ from robustarm.models import (
     mass_matrix_rate,
 )
 from robustarm.models.closed_form import two_link
-from robustarm.models.conformance import check_model
-
-MODELS = {
-    "seed": TwoLinkArm(),
-    "motors": TwoLinkArm(TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)),
-    "wrong": TwoLinkArm().replace(a1=0.5, a2=0.7),
-    "odd": TwoLinkArm(
-        TwoLinkParams(
-            a1=0.3,
-            a2=0.8,
-            l1=0.1,
-            l2=0.6,
-            m_l1=2,
-            m_l2=7,
-            I_l1=0.1,
-            I_l2=0.3,
-            k_r1=5,
-            k_r2=20,
-            m_m1=1,
-            m_m2=2,
-            I_m1=1e-3,
-            I_m2=2e-3,
-        )
-    ),
-}
-
-
-@pytest.mark.parametrize("name", MODELS)
-def test_conformance(name: str, rng: np.random.Generator) -> None:
-    report = check_model(MODELS[name], rng=rng)
-    assert report.failures() == [], report
 
 
 def _random_state(rng: np.random.Generator, size: int = 50) -> tuple[np.ndarray, ...]:
@@ -169,7 +139,6 @@ def test_tip_payload_is_a_point_mass_on_link_2(rng) -> None:
         rtol=1e-12,
         atol=1e-9,
     )
-    assert check_model(loaded, rng=rng).failures() == []
 
 
 def test_forward_kinematics_of_the_two_link() -> None:

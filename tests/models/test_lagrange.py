@@ -1,6 +1,6 @@
 """The Lagrangian chain model (§2.1): against the closed-form two-link (eq. 2.69) and SCARA
 (§4.1–4.2) and the Pinocchio two-link, payloads, an experiment with a Lagrangian plant, the
-conformance suite on four chains, τ = Y π (eq. 2.68), and base parameters by rank."""
+τ = Y π (eq. 2.68), and base parameters by rank."""
 
 from __future__ import annotations
 
@@ -22,7 +22,6 @@ from robustarm.models import (
 )
 from robustarm.models.base_parameters import base_parameters
 from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
-from robustarm.models.conformance import check_model
 from robustarm.models.friction import Friction
 from robustarm.models.lagrange import LagrangianChain
 from robustarm.models.lagrange.motor_scara import MotorScaraParams
@@ -34,44 +33,13 @@ from robustarm.models.lagrange.serial_chain import (
     SerialChain,
     diagonal_inertia,
 )
+from robustarm.models.registry import six_joint_chain
 from robustarm.models.robots import load_robot
 from robustarm.models.scara_geometry import REAL, WRONG
 from robustarm.models.tree.two_link import two_link_tree
 from robustarm.simulate import simulate
 
 MOTORS = TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)
-
-
-def _random_inertia(rng: np.random.Generator) -> np.ndarray:
-    """A physical tensor: principal moments obeying the triangle inequality, rotated."""
-    a, b = rng.uniform(0.01, 0.2, 2)
-    c = rng.uniform(abs(a - b), a + b)
-    Q, _ = np.linalg.qr(rng.standard_normal((3, 3)))
-    return Q @ np.diag([a, b, c]) @ Q.T
-
-
-def six_joint_chain(rng: np.random.Generator) -> LagrangianChain:
-    """A generic RRPRRR chain: random DH table, centres of mass, tensors and motors."""
-    kinds = ("revolute", "revolute", "prismatic", "revolute", "revolute", "revolute")
-    joints = tuple(
-        DHJoint(
-            kind,
-            a=rng.uniform(-0.5, 0.5),
-            alpha=rng.uniform(-np.pi, np.pi),
-            d=rng.uniform(-0.3, 0.3),
-            theta=rng.uniform(-np.pi, np.pi),
-        )
-        for kind in kinds
-    )
-    links = tuple(
-        Link(rng.uniform(0.5, 5.0), tuple(rng.uniform(-0.2, 0.2, 3)), _random_inertia(rng))
-        for _ in kinds
-    )
-    rotors = tuple(
-        Rotor(rng.uniform(0.1, 1.0), rng.uniform(1e-4, 1e-3), rng.uniform(-80, 80), 2e-4)
-        for _ in kinds
-    )
-    return LagrangianChain(SerialChain(joints, links, rotors, gravity_vector=(0.0, 0.0, -9.81)))
 
 
 def _states(rng: np.random.Generator, n: int, size: int = 40) -> tuple[np.ndarray, ...]:
@@ -102,7 +70,7 @@ CHAINS = {
     "two_link": lambda rng: LagrangianChain.two_link(MOTORS),
     "scara": lambda rng: LagrangianChain.scara(),
     "motor_scara": lambda rng: LagrangianChain.motor_scara(),
-    "six_joint": six_joint_chain,
+    "six_joint": lambda rng: six_joint_chain(),
 }
 
 
@@ -185,6 +153,7 @@ def _run(experiment: str, plant_robot: str, t_final: float = 0.2):
     return exp, result
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("experiment", ["seed_ct_uncertain", "seed_robust_payload"])
 def test_experiment_with_a_lagrangian_plant_equals_the_closed_form_run(experiment: str) -> None:
     """The Lagrangian two-link as the plant (with the payload and friction the config gives),
@@ -230,12 +199,6 @@ def test_rotor_puts_kr_im_off_the_diagonal() -> None:
     bare = LagrangianChain.two_link(dataclasses.replace(MOTORS, I_m1=0.0, I_m2=0.0))
     B = LagrangianChain.two_link(MOTORS).mass_matrix(np.zeros(2)) - bare.mass_matrix(np.zeros(2))
     np.testing.assert_allclose(B, [[100**2 * 0.01 + 0.01, 100 * 0.01], [1.0, 100**2 * 0.01]])
-
-
-@pytest.mark.parametrize("name", CHAINS)
-def test_conformance(name: str, rng) -> None:
-    report = check_model(CHAINS[name](rng), rng=rng)
-    assert report.failures() == [], report
 
 
 @pytest.mark.parametrize("name", CHAINS)
@@ -346,6 +309,7 @@ def test_chain_regressor_base_parameters(rng) -> None:
     )  # fmt: skip
 
 
+@pytest.mark.slow
 def test_six_joint_base_parameters_reproduce_torque(rng) -> None:
     model = six_joint_chain(rng)
     base = base_parameters(model.regressor, 6, rng=rng, samples=100)

@@ -1,5 +1,5 @@
 """The SCARA of §4.1–4.2: the closed form against the Pinocchio tree built from the same
-geometry, the conformance suite on both, and the documented geometry and masses."""
+geometry, and the documented geometry and masses."""
 
 from __future__ import annotations
 
@@ -17,7 +17,6 @@ from robustarm.models.closed_form.scara import (
     mass_matrix,
     params_from_geometry,
 )
-from robustarm.models.conformance import check_model
 from robustarm.models.scara_geometry import REAL, WRONG, ScaraGeometry, base_body, link_bodies
 from robustarm.models.tree.scara import scara_tree
 
@@ -45,14 +44,6 @@ def test_closed_form_equals_tree(name: str, rng: np.random.Generator) -> None:
     # them relative to their size.
     ddq_tree, ddq_closed = forward_dynamics(tree, q, dq, tau), forward_dynamics(closed, q, dq, tau)
     np.testing.assert_allclose(ddq_tree, ddq_closed, rtol=1e-9, atol=1e-9)
-
-
-@pytest.mark.parametrize("name", GEOMETRIES)
-def test_conformance(name: str, rng: np.random.Generator) -> None:
-    geometry = GEOMETRIES[name]
-    for model in (ScaraArm(params_from_geometry(geometry)), scara_tree(geometry)):
-        report = check_model(model, rng=rng)
-        assert report.failures() == [], (model, report)
 
 
 def test_documented_masses() -> None:

@@ -1,12 +1,11 @@
 """Pinocchio-backed models: cross-checks against the closed-form two-link arm (§2.2), the
-conformance suite on every tree (the Panda and UR5 included), URDF loading and its errors,
+Panda against Pinocchio's ABA, URDF loading and its errors,
 payloads, wrong copies, Data isolation and the registry of built-in robots."""
 
 from __future__ import annotations
 
 import dataclasses
 import re
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -79,22 +78,6 @@ def test_armature_omits_only_the_rotor_coupling(motors_on: TwoLinkArm, rng) -> N
     np.testing.assert_allclose(difference, np.broadcast_to(coupling, (40, 2, 2)), atol=1e-9)
     np.testing.assert_allclose(tree.coriolis(q, dq), motors_on.coriolis(q, dq), atol=1e-9)
     np.testing.assert_allclose(tree.gravity(q), motors_on.gravity(q), atol=1e-9)
-
-
-CONFORMANCE: dict[str, Callable[[], Model]] = {
-    "two_link": two_link_tree,
-    "two_link_motors": lambda: two_link_tree(
-        TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)
-    ),
-    "panda": lambda: load_robot("panda"),
-    "ur5": lambda: load_robot("ur5"),
-}
-
-
-@pytest.mark.parametrize("name", CONFORMANCE)
-def test_conformance(name: str, rng: np.random.Generator) -> None:
-    report = check_model(CONFORMANCE[name](), rng=rng)
-    assert report.failures() == [], report
 
 
 def test_panda_forward_dynamics_equals_pinocchio_aba(rng) -> None:

@@ -41,6 +41,7 @@ def gif_frames(path: Path) -> int:
         return int(gif.n_frames)
 
 
+@pytest.mark.slow
 def test_gif_has_one_frame_per_sampled_instant(two_link_run: Path, tmp_path: Path) -> None:
     out = animate_run(two_link_run, tmp_path / "arm.gif", fps=20, progress=False)
     assert out == tmp_path / "arm.gif"
@@ -52,6 +53,7 @@ def test_gif_has_one_frame_per_sampled_instant(two_link_run: Path, tmp_path: Pat
     assert not list(tmp_path.glob(".*partial*"))  # the temporary file was renamed
 
 
+@pytest.mark.slow
 def test_speedup_samples_the_run_more_sparsely(two_link_run: Path, tmp_path: Path) -> None:
     out = animate_run(two_link_run, tmp_path / "fast.gif", fps=10, speedup=2.5, progress=False)
     assert gif_frames(out) == 3  # one frame per 0.25 s of the run: t = 0, 0.25, 0.5 s
@@ -71,6 +73,7 @@ def test_gif_durations_keep_real_time_on_average() -> None:
     assert sum(durations) == 10_000  # 300 frames at 30 fps: 10 s
 
 
+@pytest.mark.slow
 def test_two_link_is_drawn_in_its_plane(two_link_run: Path) -> None:
     kinematics, result, title = load_run(two_link_run)
     paths = arm_paths(kinematics, result, fps=30, speedup=1.0)
@@ -83,6 +86,7 @@ def test_two_link_is_drawn_in_its_plane(two_link_run: Path) -> None:
     assert figure.figure.axes[0].get_xlabel() == "x [m]"
 
 
+@pytest.mark.slow
 def test_scara_is_drawn_as_a_3d_stick_figure(tmp_path: Path) -> None:
     # The SCARA of chapter 4 as a Pinocchio tree: joint_positions gives 3-D points off z = 0.
     pytest.importorskip("pinocchio", reason="the SCARA tree needs Pinocchio")
@@ -139,6 +143,7 @@ def robustarm(*args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.slow
 def test_cli_animate(two_link_run: Path, tmp_path: Path) -> None:
     assert "--speedup" in robustarm("animate", "--help").stdout
     out = robustarm("animate", str(two_link_run), "--out", str(tmp_path / "a.gif"), "--fps", "4")

@@ -133,6 +133,7 @@ def campaign_like(tmp_path: Path) -> Path:
     return folder
 
 
+@pytest.mark.slow
 def test_run_report(run_folder: Path) -> None:
     path = write_report(run_folder)
     assert path == run_folder / "report.html"
@@ -157,6 +158,7 @@ def test_run_report(run_folder: Path) -> None:
     assert 'class="differs"><td>m_p</td>' in html  # the payload: 1 kg vs the model's 0.5 kg
 
 
+@pytest.mark.slow
 def test_figure_reports_and_index(reproduced: Path) -> None:
     # `robustarm reproduce` ends with a report per figure and the index.
     report = reproduced / "fig3_18" / "report.html"
@@ -197,6 +199,7 @@ def test_any_folder_of_pngs_and_tables(tmp_path: Path) -> None:
     assert "x [m]" in page.text
 
 
+@pytest.mark.slow
 def test_bad_folders_name_the_path(run_folder: Path, tmp_path: Path) -> None:
     (tmp_path / "empty").mkdir()
     (tmp_path / "code").mkdir()
@@ -292,6 +295,7 @@ def test_a_symlinked_file_is_never_embedded(tmp_path: Path) -> None:
     assert base64.b64encode(secret.read_bytes()).decode("ascii")[:40] not in html
 
 
+@pytest.mark.slow
 def test_a_run_on_real_arm_conditions_says_which(tmp_path: Path) -> None:
     folder = make_run(tmp_path / "noisy", "seed_noisy", 0.05)
     text = " ".join(check_self_contained(write_report(folder)).text)

@@ -87,6 +87,7 @@ def _seed_eq_2_70_71() -> tuple[sp.Matrix, sp.Matrix]:
     return pi, Y
 
 
+@pytest.mark.slow
 def test_symbolic_two_link_torque_is_eq_2_69() -> None:
     d = derive("two_link")
     difference = d.dynamics.tau - _seed_eq_2_69().applyfunc(_to_canonical)
@@ -96,6 +97,7 @@ def test_symbolic_two_link_torque_is_eq_2_69() -> None:
     assert (as_functions - _seed_eq_2_69()).applyfunc(sp.simplify) == sp.zeros(2, 1)
 
 
+@pytest.mark.slow
 def test_derived_regressor_and_parameters_are_eq_2_70_71() -> None:
     reg = derive("two_link").regressor
     pi, Y = _seed_eq_2_70_71()
@@ -105,6 +107,7 @@ def test_derived_regressor_and_parameters_are_eq_2_70_71() -> None:
     assert reg.Y - Y.applyfunc(_to_canonical) == sp.zeros(2, 8)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robot", ["two_link", "scara"])
 def test_symbolic_regressor_times_parameters_is_torque(robot: str) -> None:
     d = derive(robot)
@@ -132,6 +135,7 @@ def test_compiled_two_link_equals_the_closed_form(rng) -> None:
     )
 
 
+@pytest.mark.slow
 def test_compiled_scara_equals_the_numeric_chain(rng) -> None:
     """Two independent implementations of §2.1: sympy (eq. 2.34 symbolically) and numpy."""
     p = MotorScaraParams()
@@ -153,6 +157,7 @@ def test_compiled_scara_equals_the_numeric_chain(rng) -> None:
     )
 
 
+@pytest.mark.slow
 def test_compiled_model_passes_the_conformance_checks(rng) -> None:
     report = check_model(compiled_model("scara", MotorScaraParams()), rng=rng)
     assert report.failures() == [], report
@@ -185,6 +190,7 @@ def test_unmodelled_fields_must_be_zero() -> None:
         derive("puma")
 
 
+@pytest.mark.slow
 def test_text_reads_as_eq_2_69() -> None:
     text = derive_text("two_link", latex=False)
     assert (
@@ -203,6 +209,7 @@ def test_text_reads_as_eq_2_69() -> None:
     assert "Base parameters: 5 of 8" in text
 
 
+@pytest.mark.slow
 def test_latex_output() -> None:
     text = derive_text("two_link", latex=True)
     assert text.count(r"\begin{align*}") == 6
@@ -210,6 +217,7 @@ def test_latex_output() -> None:
     assert r"\ddot{\vartheta}_{1}" in text and r"\tau_{2} &=" in text
 
 
+@pytest.mark.slow
 def test_scara_text() -> None:
     text = derive_text("scara", latex=False)
     assert "b33 = I_m3*k_r3**2 + m_l3 + m_l4 + m_m4" in text

@@ -83,6 +83,7 @@ def reference(tmp_path_factory) -> tuple[Path, list[dict[str, Any]]]:
     return path, rows(out)
 
 
+@pytest.mark.slow
 def test_table_has_one_row_per_run_with_values_and_metrics(reference) -> None:
     path, table = reference
     assert [r["run"] for r in table] == list(range(9))
@@ -103,6 +104,7 @@ def test_table_has_one_row_per_run_with_values_and_metrics(reference) -> None:
     assert all(0.7 <= a <= 1.3 for a in a1) and len(set(a1)) == 3
 
 
+@pytest.mark.slow
 def test_same_table_whatever_workers_and_chunk_size(reference, tmp_path) -> None:
     path, expected = reference
     campaign = load_campaign(path)
@@ -114,6 +116,7 @@ def test_same_table_whatever_workers_and_chunk_size(reference, tmp_path) -> None
         assert rows(out) == expected
 
 
+@pytest.mark.slow
 def test_summary_writes_table_and_plots(reference) -> None:
     path, _ = reference
     result = summarize(path.parent / "out")
@@ -127,6 +130,7 @@ def test_summary_writes_table_and_plots(reference) -> None:
     assert (summary / "worst_run" / "series.npz").is_file()
 
 
+@pytest.mark.slow
 def test_existing_folder_needs_resume_and_the_same_campaign(reference, tmp_path) -> None:
     path, _ = reference
     out = path.parent / "out"
@@ -141,6 +145,7 @@ def test_existing_folder_needs_resume_and_the_same_campaign(reference, tmp_path)
     assert outcome.complete and rows(out) == before
 
 
+@pytest.mark.slow
 def test_killed_campaign_resumes_to_the_uninterrupted_table(tmp_path) -> None:
     text = CAMPAIGN.format(t_final=0.2).replace("samples = 3", "samples = 10")
     text = text.replace("chunk_size = 2", "chunk_size = 1")  # 30 chunks: time to kill it
@@ -205,6 +210,7 @@ high = 100.0
     return dataclasses.replace(campaign, points=points), bad
 
 
+@pytest.mark.slow
 def test_failing_chunks_are_retried_reported_and_the_rest_stands(tmp_path) -> None:
     campaign, bad = failing_campaign(tmp_path)
     out = tmp_path / "out"
@@ -220,6 +226,7 @@ def test_failing_chunks_are_retried_reported_and_the_rest_stands(tmp_path) -> No
     assert all(f.attempts == 1 for f in again.failures)
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_the_same_table(reference, tmp_path) -> None:
     distributed = pytest.importorskip("distributed")
     path, expected = reference
@@ -238,6 +245,7 @@ def test_dask_cluster_gives_the_same_table(reference, tmp_path) -> None:
         assert outcome.n_done == 6 - len(bad)
 
 
+@pytest.mark.slow
 def test_a_diverged_run_is_a_row_not_a_crash(tmp_path) -> None:
     text = """
 base = "seed_ct_uncertain"

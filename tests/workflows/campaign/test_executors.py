@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import pytest
+
 from robustarm.workflows.campaign import Campaign, LocalExecutor
 
 MARKER = "ROBUSTARM_TEST_DEATHS"
@@ -19,6 +21,7 @@ def die_once_on_chunk_3(campaign: Campaign, chunk: tuple[int, ...]) -> list[dict
     return [{"run": i} for i in chunk]
 
 
+@pytest.mark.slow
 def test_a_dead_worker_loses_nothing(tmp_path, monkeypatch) -> None:
     monkeypatch.setenv(MARKER, str(tmp_path))  # inherited by the spawned workers
     campaign = Campaign("c", "", 6, 0, 1, 0.01, "nominal", (), ())
