@@ -102,6 +102,7 @@ def test_scara_is_drawn_as_a_3d_stick_figure(tmp_path: Path) -> None:
     assert gif_frames(out) == 10
 
 
+@pytest.mark.slow
 def test_mp4_needs_ffmpeg(two_link_run: Path, tmp_path: Path) -> None:
     out = tmp_path / "arm.mp4"
     if shutil.which("ffmpeg") is None:

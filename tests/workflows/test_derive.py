@@ -115,6 +115,7 @@ def test_symbolic_regressor_times_parameters_is_torque(robot: str) -> None:
     assert d.chain.reduce(residual) == sp.zeros(d.chain.n, 1)
 
 
+@pytest.mark.slow
 def test_compiled_two_link_equals_the_closed_form(rng) -> None:
     closed, compiled = TwoLinkArm(MOTORS), compiled_model("two_link", MOTORS)
     q, dq, ddq = (
