@@ -13,8 +13,6 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-import numpy as np
-
 from robustarm import __version__
 from robustarm.cli.bench import add_bench_command
 from robustarm.cli.campaign import add_campaign_commands, cmd_campaign
@@ -122,6 +120,8 @@ def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from robustarm.output.folders import atomic_folder, check_replaceable
     from robustarm.workflows.reproduce import progress_bar
     from robustarm.workflows.run import run_experiment, write_run

@@ -18,6 +18,7 @@ from cycler import cycler
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from robustarm.output.plots.layout import add_footnote, fix_layout
 from robustarm.result import Result
 from robustarm.types import Array
 
@@ -204,17 +205,19 @@ def _draw(kind: str, runs: Sequence[Run], title: str, notes: str, Q: Array | Non
     if kind == "torque":
         # The first samples after a large initial error dwarf the chattering: a second panel
         # zooms on the last half second, where the switching (or its absence) is visible.
-        fig = Figure(figsize=(8, 6.4), layout="constrained")
+        fig = Figure(figsize=(8, 6.4))
         ax, zoom = fig.subplots(2, 1)
         plot_torque(ax, runs)
         late = [(label, _tail(result, 0.5)) for label, result in runs]
         plot_torque(zoom, late)
         zoom.set(title="zoom: the last 0.5 s")
         zoom.grid(True, alpha=0.3)
+        panels = [ax, zoom]
     else:
-        fig = Figure(figsize=(8, 4.8), layout="constrained")
+        fig = Figure(figsize=(8, 4.8))
         ax = fig.subplots()
         PLOTS[kind](ax, runs, Q)
+        panels = [ax]
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     if title:
@@ -222,9 +225,7 @@ def _draw(kind: str, runs: Sequence[Run], title: str, notes: str, Q: Array | Non
     diverged = [f"{label or 'run'}: {r.message}" for label, r in runs if r.diverged]
     if diverged:
         ax.text(0.5, 0.5, "\n".join(diverged), transform=ax.transAxes, ha="center", color="red")
-    if notes:
-        fig.text(0.01, 0.005, notes, fontsize=7, va="bottom", ha="left", wrap=True, color="0.25")
-        fig.get_layout_engine().set(rect=(0, 0.09, 1, 0.91))  # type: ignore[call-arg, union-attr]
+    fix_layout(fig, panels, title=bool(title), note_lines=add_footnote(fig, notes))
     return fig
 
 
