@@ -9,12 +9,14 @@ import tempfile
 
 import numpy as np
 
-from benchmarks.common import ROOT, Row, _spread
+from robustarm.bench.common import Row, _spread
 
 # -- target 5 and 6: subprocesses ----------------------------------------------------------------
 
 _FIRST_RUN = """
 import time
+tb = time.perf_counter()
+import robustarm
 t0 = time.perf_counter()
 from robustarm import (
     AdaptiveRho, Plant, RobustInverseDynamics, TwoLinkArm, seed_reference, simulate
@@ -29,7 +31,7 @@ import numpy as np
 theta = np.tile(TwoLinkArm().theta, (2, 1))
 simulate_batch(Plant(TwoLinkArm()), c, seed_reference(), t_final=0.01, plant_params=theta)
 t3 = time.perf_counter()
-print(t1 - t0, t2 - t1, t3 - t2)
+print(t1 - t0, t2 - t1, t3 - t2, t0 - tb)
 """
 
 
@@ -40,17 +42,26 @@ def _python(code: str, env: dict[str, str] | None = None) -> str:
         text=True,
         check=True,
         env={**os.environ, **(env or {})},
-        cwd=ROOT,
     )
     return out.stdout.strip().splitlines()[-1]
 
 
 def bench_startup(quick: bool) -> list[Row]:
     warm = [[float(x) for x in _python(_FIRST_RUN).split()] for _ in range(3)]
+    bare = [w[3] for w in warm]
     rows = [
         Row(
             "5 start-up",
-            "import robustarm (fresh process)",
+            "import robustarm alone (fresh process; the names load on first use)",
+            float(np.median(bare)) * 1e3,
+            _spread(bare),
+            "ms",
+            goal="< 500 ms",
+            met=float(np.median(bare)) < 0.5,
+        ),
+        Row(
+            "5 start-up",
+            "import robustarm's run API: the model, law, plant and simulate (fresh process)",
             float(np.median([w[0] for w in warm])) * 1e3,
             _spread([w[0] for w in warm]),
             "ms",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from benchmarks.common import Row, _row, _times
+from robustarm.bench.common import Row, _row, _times
 
 # -- target 1 and 3: one run through the public API ----------------------------------------------
 
@@ -28,8 +28,8 @@ def two_link_setup(robust: bool):
 
 
 def bench_two_link(quick: bool) -> list[Row]:
-    from benchmarks.baselines import two_link as hand
     from robustarm import seed_reference, simulate
+    from robustarm.bench.baselines import two_link as hand
 
     t_final = 2.0 if quick else 10.0
     steps = round(t_final / 1e-3)
@@ -94,8 +94,8 @@ def bench_two_link(quick: bool) -> list[Row]:
 
 
 def bench_scara(quick: bool) -> list[Row]:
-    from benchmarks.baselines import scara as hand
     from robustarm import AdaptiveRho, Plant, RobustInverseDynamics, simulate
+    from robustarm.bench.baselines import scara as hand
     from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
     from robustarm.models.scara_geometry import WRONG
     from robustarm.trajectories import Quintic

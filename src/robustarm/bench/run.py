@@ -1,10 +1,12 @@
 """robustarm's benchmark suite: one runner, every case beside its baseline in the same run.
 
-    python benchmarks/run.py [--quick] [--out benchmarks/results]
-    robustarm bench [--quick]
+    robustarm bench [--quick] [--only CASE ...] [--out DIR]
+    python -m robustarm.bench.run [--quick] [--only CASE ...] [--out DIR]
 
 Prints a Markdown table (median and spread over repeats, the ratio to the case's baseline
-measured in the same run, the issue's goal) and writes it to ``results/bench-*.json``. Times are
+measured in the same run, the issue's goal) and writes it to ``DIR/bench-*.json`` (default
+``./bench-results/`` of the current folder; the repository keeps its record in
+``benchmarks/results/``). Times are
 wall clock (``perf_counter``); the per-tick controller costs are means over many calls. Peers
 (MuJoCo) run where installed. No timing is asserted: the table is for people.
 """
@@ -23,18 +25,15 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
-
-from benchmarks.batch import bench_batch  # noqa: E402
-from benchmarks.common import Row  # noqa: E402
-from benchmarks.peers import bench_peers  # noqa: E402
-from benchmarks.per_tick import bench_controllers  # noqa: E402
-from benchmarks.pinocchio import bench_panda, bench_trees  # noqa: E402
-from benchmarks.processes import bench_memory, bench_startup  # noqa: E402
-from benchmarks.single import bench_scara, bench_two_link  # noqa: E402
+from robustarm.bench.batch import bench_batch
+from robustarm.bench.common import Row
+from robustarm.bench.options import add_bench_arguments
+from robustarm.bench.peers import bench_peers
+from robustarm.bench.per_tick import bench_controllers
+from robustarm.bench.pinocchio import bench_panda, bench_trees
+from robustarm.bench.processes import bench_memory, bench_startup
+from robustarm.bench.single import bench_scara, bench_two_link
+from robustarm.config import ConfigError
 
 BENCHES: dict[str, Callable[[bool], list[Row]]] = {
     "two_link": bench_two_link,
@@ -65,15 +64,16 @@ def markdown(rows: list[Row]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="short runs (well under a minute)")
-    parser.add_argument("--only", nargs="*", choices=sorted(BENCHES), help="run these cases")
-    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results")
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    add_bench_arguments(parser)
     args = parser.parse_args(argv)
     return run(quick=args.quick, only=args.only, out=args.out)
 
 
 def run(*, quick: bool, only: list[str] | None = None, out: Path | None = None) -> int:
+    unknown = sorted(set(only or ()) - set(BENCHES))
+    if unknown:
+        raise ConfigError(f"unknown case {unknown[0]!r}: expected some of {', '.join(BENCHES)}")
     rows: list[Row] = []
     for name, bench in BENCHES.items():
         if only and name not in only:

@@ -164,8 +164,8 @@ def _per_call(plant: Any, calls: int) -> list[tuple[str, float, float]]:
 
 def bench_trees(quick: bool) -> list[Any]:
     """The rows of target 4's compiled tree (see the module docstring)."""
-    from benchmarks.common import Row, _row, _times
     from robustarm import simulate
+    from robustarm.bench.common import Row, _row, _times
 
     plant, traj, laws = _setup()
     t_final = 1.0 if quick else 10.0

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from benchmarks.common import Row, _times
-from benchmarks.single import two_link_setup
+from robustarm.bench.common import Row, _times
+from robustarm.bench.single import two_link_setup
 
 # -- target 2: a batch ---------------------------------------------------------------------------
 
@@ -13,8 +13,8 @@ from benchmarks.single import two_link_setup
 def bench_batch(quick: bool) -> list[Row]:
     import numba
 
-    from benchmarks.baselines import two_link as hand
     from robustarm import seed_reference
+    from robustarm.bench.baselines import two_link as hand
     from robustarm.fast import simulate_batch
 
     B = 200 if quick else 1000

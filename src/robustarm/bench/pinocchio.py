@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from benchmarks.common import Row, _row, _times
+from robustarm.bench.common import Row, _row, _times
 
 # -- target 4: Pinocchio -------------------------------------------------------------------------
 
 
 def bench_panda(quick: bool) -> list[Row]:
-    from benchmarks.baselines import panda as hand
     from robustarm import ComputedTorque, Plant, simulate
+    from robustarm.bench.baselines import panda as hand
     from robustarm.models.robots import load_robot
     from robustarm.trajectories import Sinusoid
 
@@ -64,6 +64,6 @@ def bench_panda(quick: bool) -> list[Row]:
 
 
 def bench_trees(quick: bool) -> list[Row]:
-    from benchmarks.trees import bench_trees as rows
+    from robustarm.bench.trees import bench_trees as rows
 
     return rows(quick)

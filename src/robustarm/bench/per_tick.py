@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks.common import Row, _times
+from robustarm.bench.common import Row, _times
 
 # -- target 7: controller cost per tick ----------------------------------------------------------
 

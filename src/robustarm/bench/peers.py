@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from benchmarks.common import Row, _row, _times
+from robustarm.bench.common import Row, _row, _times
 
 # -- peers ---------------------------------------------------------------------------------------
 
@@ -10,7 +10,7 @@ from benchmarks.common import Row, _row, _times
 def bench_peers(quick: bool) -> list[Row]:
     rows = []
     try:
-        from benchmarks.baselines import mujoco_two_link
+        from robustarm.bench.baselines import mujoco_two_link
     except ImportError as error:
         return [Row("peers", f"MuJoCo not run: {error}", float("nan"), "", "")]
     t_final = 1.0 if quick else 10.0

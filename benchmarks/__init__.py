@@ -1,1 +1,0 @@
-"""robustarm's benchmark suite (see run.py)."""
