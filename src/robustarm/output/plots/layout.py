@@ -54,22 +54,32 @@ def _ytick_chars(ax: Axes) -> int:
     return max((len(re.sub(r"\\mathdefault|[${}^\\]", "", s)) for s in labels), default=1)
 
 
+def _fit_ylabel(ax: Axes, room: float) -> int:
+    """Break the y label before its unit where it is longer than ``room`` points (a panel's
+    height); the label's number of lines."""
+    label = ax.get_ylabel()
+    if len(label) * 0.6 * TEXT_SIZE > room and " [" in label:
+        ax.set_ylabel(label.replace(" [", "\n[", 1))
+    return ax.get_ylabel().count("\n") + 1
+
+
 def fix_layout(fig: Figure, axes: Sequence[Axes], *, title: bool, note_lines: int) -> None:
-    """Place the stacked ``axes`` (the first with a figure title of 11 pt when ``title``, the
-    others with a panel title each) above ``note_lines`` lines of footnote."""
+    """Place the stacked ``axes`` (the first with an 11 pt title when ``title``, the others
+    with a panel title each) above ``note_lines`` lines of footnote."""
     width, height = (72 * s for s in fig.get_size_inches())
-    chars = max(_ytick_chars(ax) for ax in axes)
-    left = PAD + LABEL_BAND + chars * DIGIT * TEXT_SIZE + TICK
     right = PAD + TEXT_SIZE  # the last x tick label reaches past the axes by half its width
     top = PAD + (11.0 * LINE + 6.0 if title else TEXT_SIZE / 2)  # the title, or half a y label
     notes = note_lines * NOTE_SIZE * LINE + (4.0 if note_lines else 0.0)
     bottom = PAD + X_BAND + notes
     gap = X_BAND + TITLE_SIZE * LINE + 6.0 + PAD  # between panels: one's x band, the next's title
+    panel = (height - top - bottom - gap * (len(axes) - 1)) / len(axes)
+    lines = max(_fit_ylabel(ax, panel) for ax in axes)
+    chars = max(_ytick_chars(ax) for ax in axes)
+    left = PAD + LABEL_BAND + (lines - 1) * TEXT_SIZE * LINE + chars * DIGIT * TEXT_SIZE + TICK
     fig.subplots_adjust(
         left=left / width,
         right=1 - right / width,
         top=1 - top / height,
         bottom=bottom / height,
-        # hspace is in units of the mean panel height
-        hspace=gap / ((height - top - bottom - gap * (len(axes) - 1)) / len(axes)),
+        hspace=gap / panel,  # in units of the mean panel height
     )
