@@ -35,7 +35,7 @@ REGISTRATIONS = (
     study.register,
     campaign.register,
     view.register,
-    bench.add_bench_command,
+    bench.register,
 )
 
 

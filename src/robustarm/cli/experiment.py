@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from robustarm.cli.options import add_force_option, add_set_option
-from robustarm.config import ExperimentConfig, load_experiment
 from robustarm.experiments import bundled_experiments, resolve_experiment
+
+if TYPE_CHECKING:
+    from robustarm.config import ExperimentConfig
 
 
 def register(sub: Any) -> None:
@@ -65,10 +65,14 @@ def _add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _load(args: argparse.Namespace) -> ExperimentConfig:
+    from robustarm.config import load_experiment  # the schema and the laws: only when running
+
     return load_experiment(resolve_experiment(args.experiment), tuple(args.overrides))
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from robustarm.output.folders import atomic_folder, check_replaceable
     from robustarm.workflows.reproduce import progress_bar
     from robustarm.workflows.run import run_experiment, write_run
@@ -98,6 +102,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
+    from robustarm.config import load_experiment
     from robustarm.workflows.campaign.shipped import is_campaign_file, resolve_campaign
     from robustarm.workflows.compare import compare, variant_configs
 

@@ -13,53 +13,105 @@ The package's parts: :mod:`.schema` (the dataclasses), :mod:`.reader` (tables in
 
 from __future__ import annotations
 
-from robustarm.config.errors import ConfigError
-from robustarm.config.files import (
-    NAME_PATTERN,
-    apply_override,
-    check_experiment,
-    check_name,
-    dump_experiment,
-    load_experiment,
-    load_table,
-    to_table,
-)
-from robustarm.config.reader import (
-    parse_section,
-)
-from robustarm.config.schema import (
-    AdaptiveRhoConfig,
-    AnalysisConfig,
-    BodyConfig,
-    BoundRhoConfig,
-    ChainConfig,
-    ChainJointConfig,
-    ComputedTorqueConfig,
-    ConstantGainConfig,
-    ControllerConfig,
-    ExperimentConfig,
-    FixedRhoConfig,
-    FrictionConfig,
-    HoldConfig,
-    ModelConfig,
-    NonlinearKdConfig,
-    NonlinearKpConfig,
-    PayloadChangeConfig,
-    PDGravityConfig,
-    PDPlusConfig,
-    PlantConfig,
-    QuinticConfig,
-    RaisedCosineConfig,
-    RhoConfig,
-    RobustConfig,
-    SensorsConfig,
-    SimulationConfig,
-    SinusoidConfig,
-    SlidingModeConfig,
-    SlotineLiConfig,
-    TrajectoryConfig,
-    TreeChangeConfig,
-)
+from typing import TYPE_CHECKING
+
+from robustarm.lazy import lazy_face
+
+if TYPE_CHECKING:
+    from robustarm.config.errors import ConfigError
+    from robustarm.config.files import (
+        NAME_PATTERN,
+        apply_override,
+        check_experiment,
+        check_name,
+        dump_experiment,
+        load_experiment,
+        load_table,
+        to_table,
+    )
+    from robustarm.config.reader import (
+        parse_section,
+    )
+    from robustarm.config.schema import (
+        AdaptiveRhoConfig,
+        AnalysisConfig,
+        BodyConfig,
+        BoundRhoConfig,
+        ChainConfig,
+        ChainJointConfig,
+        ComputedTorqueConfig,
+        ConstantGainConfig,
+        ControllerConfig,
+        ExperimentConfig,
+        FixedRhoConfig,
+        FrictionConfig,
+        HoldConfig,
+        ModelConfig,
+        NonlinearKdConfig,
+        NonlinearKpConfig,
+        PayloadChangeConfig,
+        PDGravityConfig,
+        PDPlusConfig,
+        PlantConfig,
+        QuinticConfig,
+        RaisedCosineConfig,
+        RhoConfig,
+        RobustConfig,
+        SensorsConfig,
+        SimulationConfig,
+        SinusoidConfig,
+        SlidingModeConfig,
+        SlotineLiConfig,
+        TrajectoryConfig,
+        TreeChangeConfig,
+    )
+
+# Each public name and the module that defines it, loaded on first use: the schema imports the
+# controller registry (and with it the laws, NumPy and SciPy), which a command's parser and a
+# ConfigError need not wait for.
+_HOMES: dict[str, str] = {
+    "ConfigError": "robustarm.config.errors",
+    "NAME_PATTERN": "robustarm.config.files",
+    "apply_override": "robustarm.config.files",
+    "check_experiment": "robustarm.config.files",
+    "check_name": "robustarm.config.files",
+    "dump_experiment": "robustarm.config.files",
+    "load_experiment": "robustarm.config.files",
+    "load_table": "robustarm.config.files",
+    "to_table": "robustarm.config.files",
+    "parse_section": "robustarm.config.reader",
+    "AdaptiveRhoConfig": "robustarm.config.schema",
+    "AnalysisConfig": "robustarm.config.schema",
+    "BodyConfig": "robustarm.config.schema",
+    "BoundRhoConfig": "robustarm.config.schema",
+    "ChainConfig": "robustarm.config.schema",
+    "ChainJointConfig": "robustarm.config.schema",
+    "ComputedTorqueConfig": "robustarm.config.schema",
+    "ConstantGainConfig": "robustarm.config.schema",
+    "ControllerConfig": "robustarm.config.schema",
+    "ExperimentConfig": "robustarm.config.schema",
+    "FixedRhoConfig": "robustarm.config.schema",
+    "FrictionConfig": "robustarm.config.schema",
+    "HoldConfig": "robustarm.config.schema",
+    "ModelConfig": "robustarm.config.schema",
+    "NonlinearKdConfig": "robustarm.config.schema",
+    "NonlinearKpConfig": "robustarm.config.schema",
+    "PayloadChangeConfig": "robustarm.config.schema",
+    "PDGravityConfig": "robustarm.config.schema",
+    "PDPlusConfig": "robustarm.config.schema",
+    "PlantConfig": "robustarm.config.schema",
+    "QuinticConfig": "robustarm.config.schema",
+    "RaisedCosineConfig": "robustarm.config.schema",
+    "RhoConfig": "robustarm.config.schema",
+    "RobustConfig": "robustarm.config.schema",
+    "SensorsConfig": "robustarm.config.schema",
+    "SimulationConfig": "robustarm.config.schema",
+    "SinusoidConfig": "robustarm.config.schema",
+    "SlidingModeConfig": "robustarm.config.schema",
+    "SlotineLiConfig": "robustarm.config.schema",
+    "TrajectoryConfig": "robustarm.config.schema",
+    "TreeChangeConfig": "robustarm.config.schema",
+}
 
 __all__ = [
     "NAME_PATTERN",
@@ -104,3 +156,5 @@ __all__ = [
     "parse_section",
     "to_table",
 ]
+
+lazy_face(__name__, _HOMES)
