@@ -16,7 +16,7 @@ there is one implementation of every law. Where a kernel needs the model or the 
 :func:`~robustarm.kernels.boundary` below: here they call the objects, and the compiled engine
 substitutes versions over packed parameters.
 
-Checklists (docs/checklists.md has the same, with the reasons)
+Checklists (docs/design.md has the same, with the reasons)
 ---------------------------------------------------------------
 **A controller** is three files: the law, its registration, its test.
 
