@@ -10,7 +10,7 @@ import numpy as np
 from robustarm.config import load_experiment
 from robustarm.config.builders import build
 from robustarm.experiments import resolve_experiment
-from robustarm.simulate import simulate
+from robustarm.simulate import run_simulation
 from robustarm.workflows.campaign.batching import batch_key, chunk_metrics
 
 
@@ -46,7 +46,7 @@ def test_chunk_metrics_equal_single_runs_in_order() -> None:
     rows = chunk_metrics(experiments)
     assert len(rows) == len(experiments)
     for e, row in zip(experiments, rows, strict=True):
-        single = simulate(e.plant, e.controller, e.trajectory, **e.options).metrics()
+        single = run_simulation(e.plant, e.controller, e.trajectory, e.options).metrics()
         assert set(row) == set(single), (e.config.name, set(row) ^ set(single))
         for key, value in single.items():
             if isinstance(value, str | bool):
@@ -68,7 +68,7 @@ def test_conditions_take_the_reference_loop_and_trees_batch() -> None:
     assert batch_key(panda[0]) is not None and batch_key(panda[0]) == batch_key(panda[1])
     rows = chunk_metrics([*panda, noisy, delayed])
     for e, row in zip([*panda, noisy, delayed], rows, strict=True):
-        single = simulate(e.plant, e.controller, e.trajectory, **e.options).metrics()
+        single = run_simulation(e.plant, e.controller, e.trajectory, e.options).metrics()
         assert close(row["rms_error"], single["rms_error"]), e.config.name
     assert not close(rows[0]["rms_error"], rows[1]["rms_error"])  # the payload mattered
 

@@ -64,10 +64,10 @@ def _write(tmp_path: Path, text: str) -> Path:
 def test_every_condition_is_built_and_round_trips(tmp_path) -> None:
     config = load_experiment(_write(tmp_path, FULL))
     experiment = build(config)
-    sensors = experiment.options["sensors"]
+    sensors = experiment.options.sensors
     assert sensors.seed == 7 and sensors.velocity == "difference"
     assert sensors.resolution == (2 * math.pi / 65536,) * 2
-    assert experiment.options["delay_samples"] == 1
+    assert experiment.options.delay_samples == 1
     plant = experiment.plant
     assert plant.actuators is not None and plant.actuators.rate_limit == (2e5, 1e5)
     assert plant.payload_change is not None and plant.payload_change.time == 0.1
@@ -87,7 +87,7 @@ def test_absent_or_empty_tables_are_the_ideal_run(tmp_path) -> None:
     assert "sensors" not in dump_experiment(config)  # old resolved configs keep their shape
     empty = load_experiment(_write(tmp_path, BASE + "[sensors]\n[actuators]\n[disturbance]\n"))
     experiment = build(empty)
-    assert experiment.options["sensors"] is None and experiment.plant.conditions == ()
+    assert experiment.options.sensors is None and experiment.plant.conditions == ()
 
 
 def test_overrides_switch_conditions_on(tmp_path) -> None:
@@ -101,7 +101,7 @@ def test_overrides_switch_conditions_on(tmp_path) -> None:
         ),
     )
     experiment, result = run_experiment(config)
-    assert experiment.options["sensors"].seed == 3
+    assert experiment.options.sensors.seed == 3
     assert np.all(np.abs(result.tau) <= [100, 50])
     assert {"q_measured", "tau_command", "saturated"} <= set(result.signals)
 
@@ -171,4 +171,4 @@ def test_seed_noisy_runs_under_its_limits() -> None:
     assert result.signals["saturated"][:50].all()  # the seed's start asks for far more
     assert np.abs(result.signals["tau_command"]).max() > 5000
     assert experiment.plant.payload_change is not None
-    assert experiment.options["sensors"].seed == config.simulation.seed
+    assert experiment.options.sensors.seed == config.simulation.seed

@@ -237,9 +237,26 @@ def test_every_kernel_primitive_and_boundary_is_known_to_the_compiled_engine() -
 
     names = {f.__name__ for f in ops.KERNELS}
     assert {"computed_torque_law", "robust_law", "pd_plus_law", "mass_matrix_into"} <= names
-    assert set(compiled._SUBSTITUTES) == set(ops.BOUNDARIES)
-    files = {p.name for p in compiled.source_files()}
-    assert {"two_link.py", "scara_closed_form.py", "robust.py", "rho.py", "ops.py"} <= files
+    assert set(compiled.SUBSTITUTES) == set(ops.BOUNDARIES)
+
+
+def test_each_loop_is_fingerprinted_by_the_files_it_compiles() -> None:
+    """A two-link robust loop covers its law, ρ laws, model and the shared kernels, and not
+    the other laws or families: an edit to those leaves its disk cache valid."""
+    from robustarm.fast import loops, packed
+    from robustarm.fast.packing import CT, PD_PLUS, ROBUST
+
+    two_link = packed.TwoLinkPacked
+    files = {p.name for p in loops.loop_files(ROBUST, two_link, two_link)}
+    assert {"robust.py", "rho.py", "two_link.py", "kernels.py", "integrators.py"} <= files
+    assert {"base.py", "compiled.py", "loops.py", "metrics.py", "options.py"} <= files
+    assert not files & {"computed_torque.py", "pd_plus.py", "gains.py", "scara.py"}
+    assert not files & {"rigid_body.py", "spatial.py"}
+    ct = {p.name for p in loops.loop_files(CT, two_link, packed.ScaraPacked)}
+    assert {"computed_torque.py", "two_link.py", "scara.py"} <= ct
+    assert not ct & {"robust.py", "rho.py", "pd_plus.py"}
+    pd = {p.name for p in loops.loop_files(PD_PLUS, two_link, two_link)}
+    assert {"pd_plus.py", "gains.py"} <= pd and "robust.py" not in pd
 
 
 @pytest.mark.parametrize("name", ["sub", "add", "matvec", "matvec_add", "dot", "norm", "scale"])

@@ -37,7 +37,7 @@ from robustarm.models.lagrange.serial_chain import (
 from robustarm.models.robots import load_robot
 from robustarm.models.scara_geometry import REAL, WRONG
 from robustarm.models.tree.two_link import two_link_tree
-from robustarm.simulate import simulate
+from robustarm.simulate import run_simulation
 
 MOTORS = TwoLinkParams(k_r1=100, k_r2=100, m_m1=5, m_m2=5, I_m1=0.01, I_m2=0.01)
 
@@ -181,7 +181,7 @@ def _run(experiment: str, plant_robot: str, t_final: float = 0.2):
     exp = build(load_experiment(bundled_experiments()[experiment], overrides))
     # The reference loop on both sides, so that only the models differ (the all-closed-form
     # run would otherwise take the compiled loop, compiled on first use: minutes on a busy box).
-    result = simulate(exp.plant, exp.controller, exp.trajectory, **exp.options)
+    result = run_simulation(exp.plant, exp.controller, exp.trajectory, exp.options)
     return exp, result
 
 

@@ -25,7 +25,7 @@ from robustarm.control.rho import adaptive_rho_step
 from robustarm.experiments import bundled_experiments
 from robustarm.fast import compiled_support
 from robustarm.metrics import late_window
-from robustarm.simulate import simulate
+from robustarm.simulate import run_simulation, simulate
 
 K, EPSILON = 1000.0, 0.07  # the seed's boundary-layer case
 SEEN = {"xi_norm": 1.0, "z_norm": 1.0, "K_norm": 1.0, "dt": 1e-3}
@@ -42,8 +42,10 @@ def seed_case():
 
 def _run(experiment, *, t_final: float = 30.0, engine: str = "compiled", **changes):
     controller = dataclasses.replace(experiment.controller, **changes)
-    options = {**experiment.options, "t_final": t_final}
-    result = simulate(experiment.plant, controller, experiment.trajectory, engine=engine, **options)
+    options = dataclasses.replace(experiment.options, t_final=t_final)
+    result = run_simulation(
+        experiment.plant, controller, experiment.trajectory, options, engine=engine
+    )
     assert not result.diverged, result.message
     return result
 

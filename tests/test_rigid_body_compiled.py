@@ -30,7 +30,8 @@ from robustarm import (  # noqa: E402
 from robustarm.control import ConstantGain  # noqa: E402
 from robustarm.control.pd_plus import PDPlus  # noqa: E402
 from robustarm.fast import compiled, compiled_support, rigid_body  # noqa: E402
-from robustarm.fast.packing import TREE, pack_model  # noqa: E402
+from robustarm.fast.packed import TreePacked  # noqa: E402
+from robustarm.fast.packing import pack_model  # noqa: E402
 from robustarm.fast.tree_pack import pack_tree  # noqa: E402
 from robustarm.models.friction import Friction  # noqa: E402
 from robustarm.models.robots import load_robot  # noqa: E402
@@ -77,7 +78,10 @@ def _entry_points(stamp: int):
     return tuple(jit(f) for f in (rnea, bias, gravity, crba, aba, coriolis))
 
 
-_rnea, _bias, _gravity, _crba, _aba, _coriolis = _entry_points(compiled.FINGERPRINT)
+_KERNELS = ("rnea", "bias", "gravity", "crba", "aba", "coriolis")
+_rnea, _bias, _gravity, _crba, _aba, _coriolis = _entry_points(
+    compiled.fingerprint_of(*(getattr(rigid_body, f"{name}_into") for name in _KERNELS))
+)
 
 
 # -- the trees ---------------------------------------------------------------------------------
@@ -304,7 +308,7 @@ def test_auto_runs_trees_compiled(monkeypatch) -> None:
     monkeypatch.setattr(engine, "simulate_compiled", spy)
     controller = ComputedTorque(PANDA, KP, KD)
     packed = pack_model(PANDA)
-    assert not isinstance(packed, str) and packed.kind == TREE
+    assert not isinstance(packed, str) and packed.family is TreePacked
     r = simulate(Plant(PANDA), controller, PANDA_TRAJ, t_final=0.05, q0=PANDA_HOME)
     assert calls == [1] and r.t.size == 51 and not r.diverged
 
@@ -323,7 +327,13 @@ def test_a_batch_of_trees_equals_its_single_runs() -> None:
 
 def test_the_engine_fingerprint_covers_the_tree_kernels() -> None:
     """An edit to the recursions must recompile the disk-cached loop."""
-    files = {path.name for path in compiled.source_files()}
+    from robustarm.fast import loops
+    from robustarm.fast.packing import CT, PD_PLUS
+
+    files = {path.name for path in loops.loop_files(CT, TreePacked, TreePacked)}
+    assert {"rigid_body.py", "spatial.py"} <= files
+    # PD+ reads C(q, q̇) of the tree: the Coriolis recursion joins its loop's sources.
+    files = {path.name for path in loops.loop_files(PD_PLUS, TreePacked, TreePacked)}
     assert {"rigid_body.py", "rigid_body_coriolis.py", "spatial.py"} <= files
 
 

@@ -22,6 +22,7 @@ import dataclasses
 import functools
 import math
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -30,7 +31,14 @@ from robustarm.control.base import Controller
 from robustarm.fast.packing import ENGINES, Engine, prepare
 from robustarm.hardware.sensors import Sensors
 from robustarm.integrators import rk4_step_timed
-from robustarm.options import check_options
+from robustarm.options import (
+    BOUND_EXCEEDED,
+    OK,
+    STATE_NOT_FINITE,
+    TORQUE_NOT_FINITE,
+    check_options,
+    divergence_message,
+)
 from robustarm.plant import Plant
 from robustarm.result import Result
 from robustarm.trajectories import Reference, Trajectory
@@ -60,14 +68,50 @@ def _held_dynamics(plant: Plant, tau: Array) -> Callable[[float, Array], Array]:
     return lambda t, x: plant.state_derivative(x, tau, t=t)
 
 
-def _checked_sensors(sensors: Sensors | None, n: int) -> Sensors | None:
-    """The sensors, or None when they would read the true state anyway."""
-    if sensors is None:
-        return None
-    if not isinstance(sensors, Sensors):
-        raise TypeError(f"sensors = {sensors!r}: expected a robustarm.hardware.Sensors")
-    sensors.check_size(n)
-    return sensors if sensors.active else None
+@dataclass(frozen=True)
+class SimulationOptions:
+    """The options of one run (see :func:`simulate`), checked when made.
+
+    t_final [s] a whole number of sample periods dt_control [s]; substeps RK4 steps per
+    period; q0, dq0 (n,) the initial state (None: zeros); divergence_bound on max |x|;
+    sensors what the controller reads (None: the true state); delay_samples 0 or 1.
+    """
+
+    t_final: float
+    dt_control: float = 1e-3
+    substeps: int = 1
+    q0: Array | None = None
+    dq0: Array | None = None
+    divergence_bound: float = 1e6
+    sensors: Sensors | None = None
+    delay_samples: int = 0
+    steps: int = field(init=False, repr=False, compare=False)  # samples after t = 0
+
+    def __post_init__(self) -> None:
+        steps = check_options(self.t_final, self.dt_control, self.substeps, self.divergence_bound)
+        object.__setattr__(self, "steps", steps)
+        object.__setattr__(self, "substeps", int(self.substeps))
+        delay = self.delay_samples
+        if isinstance(delay, bool) or delay not in DELAYS:
+            raise ValueError(f"delay_samples = {delay!r}: expected one of {DELAYS}")
+        object.__setattr__(self, "delay_samples", int(delay))
+        if self.sensors is not None and not isinstance(self.sensors, Sensors):
+            raise TypeError(f"sensors = {self.sensors!r}: expected a robustarm.hardware.Sensors")
+
+    def initial_state(self, n: int) -> tuple[Array, Array]:
+        """Copies of q0 and dq0 for an arm of n joints (zeros where None)."""
+        q = np.zeros(n) if self.q0 is None else np.array(self.q0, dtype=float)
+        dq = np.zeros(n) if self.dq0 is None else np.array(self.dq0, dtype=float)
+        if q.shape != (n,) or dq.shape != (n,):
+            raise ValueError(f"q0 and dq0 must each have {n} values")
+        return q, dq
+
+    def active_sensors(self, n: int) -> Sensors | None:
+        """The sensors, or None when they would read the true state anyway."""
+        if self.sensors is None:
+            return None
+        self.sensors.check_size(n)
+        return self.sensors if self.sensors.active else None
 
 
 def simulate(
@@ -110,53 +154,56 @@ def simulate(
     (1.0 where the limits changed the torque reaching the drive, per joint) and
     ``tau_disturbance`` (τ_d(t_k)) to ``Result.signals``.
     """
-    steps = check_options(t_final, dt_control, substeps, divergence_bound)
+    options = SimulationOptions(
+        t_final=t_final, dt_control=dt_control, substeps=substeps, q0=q0, dq0=dq0,
+        divergence_bound=divergence_bound, sensors=sensors, delay_samples=delay_samples,
+    )  # fmt: skip
+    return run_simulation(plant, controller, trajectory, options, progress=progress, engine=engine)
+
+
+def run_simulation(
+    plant: Plant,
+    controller: Controller,
+    trajectory: Trajectory,
+    options: SimulationOptions,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+    engine: Engine = "auto",
+) -> Result:
+    """:func:`simulate` with its options as one :class:`SimulationOptions`."""
     if engine not in ENGINES:
         raise ValueError(f"engine = {engine!r}: expected one of {ENGINES}")
-    if isinstance(delay_samples, bool) or delay_samples not in DELAYS:
-        raise ValueError(f"delay_samples = {delay_samples!r}: expected one of {DELAYS}")
     n = plant.n
-    sensors = _checked_sensors(sensors, n)
-    q = np.zeros(n) if q0 is None else np.asarray(q0, dtype=float).copy()
-    dq = np.zeros(n) if dq0 is None else np.asarray(dq0, dtype=float).copy()
-    if q.shape != (n,) or dq.shape != (n,):
-        raise ValueError(f"q0 and dq0 must each have {n} values")
+    sensors = options.active_sensors(n)
+    q, dq = options.initial_state(n)
     packed: Any = "the reference engine was asked for"
-    if sensors is not None or delay_samples:
+    if sensors is not None or options.delay_samples:
         packed = "sensors and the computation delay run in the reference loop"
     elif engine != "reference":
         packed = prepare(plant, controller)
     if engine == "compiled" and isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this: {packed}")
     if not isinstance(packed, str):
-        from robustarm.fast.engine import simulate_compiled
+        from robustarm.fast import engine as fast_engine
 
-        return simulate_compiled(
-            plant, controller, trajectory, steps=steps, dt_control=dt_control,
-            substeps=int(substeps), q=q, dq=dq, divergence_bound=divergence_bound,
-            progress=progress, packed=packed,
-        )  # fmt: skip
+        return fast_engine.simulate_compiled(
+            plant, controller, trajectory, options, q=q, dq=dq, progress=progress, packed=packed
+        )
     return _simulate_reference(
-        plant, controller, trajectory, steps=steps, dt_control=dt_control,
-        substeps=int(substeps), q=q, dq=dq, divergence_bound=divergence_bound, progress=progress,
-        sensors=sensors, delay_samples=int(delay_samples),
-    )  # fmt: skip
+        plant, controller, trajectory, options, q=q, dq=dq, sensors=sensors, progress=progress
+    )
 
 
 def _simulate_reference(
     plant: Plant,
     controller: Controller,
     trajectory: Trajectory,
+    options: SimulationOptions,
     *,
-    steps: int,
-    dt_control: float,
-    substeps: int,
     q: Array,
     dq: Array,
-    divergence_bound: float,
+    sensors: Sensors | None,
     progress: Callable[[int, int], None] | None,
-    sensors: Sensors | None = None,
-    delay_samples: int = 0,
 ) -> Result:
     """The sampled-data loop in Python over the objects: runs every model and controller.
 
@@ -166,6 +213,8 @@ def _simulate_reference(
     [t_k, t_{k+1}) under τ_k held, with the model in force at t_k.
     """
     n = plant.n
+    steps, dt_control, substeps = options.steps, options.dt_control, options.substeps
+    delay_samples, divergence_bound = options.delay_samples, options.divergence_bound
     h = dt_control / substeps
     t_all = np.arange(steps + 1) * dt_control
     refs = trajectory(t_all)
@@ -201,8 +250,7 @@ def _simulate_reference(
     # The drive's torque before t_0, and the command waiting in the delay line: none yet.
     previous: Array = np.zeros(n)
     pending: Array = np.zeros(n)
-    diverged, message = False, ""
-    stop = steps + 1
+    status, stop = OK, steps + 1
     with np.errstate(all="ignore"):  # a diverging run is reported, not warned about
         for k in range(steps + 1):
             t = k * dt_control
@@ -232,8 +280,7 @@ def _simulate_reference(
             if extra:
                 _log_conditions(extra, q_read, dq_read, command, arriving, tau, segment, t)
             if not math.isfinite(np.sum(command)) and not np.isfinite(command).all():
-                diverged, message = True, f"diverged at t = {t:.4f} s: the torque is not finite"
-                stop = k + 1
+                status, stop = TORQUE_NOT_FINITE, k + 1
                 break
             if k == steps:
                 break
@@ -243,19 +290,12 @@ def _simulate_reference(
             dynamics = _held_dynamics(segment, tau_held)
             for j in range(substeps):
                 x = rk4_step_timed(dynamics, t + j * h, x, h)
-            t_next = (k + 1) * dt_control
             largest = np.abs(x).max()  # NaN or inf when the state is not finite
             if not np.isfinite(largest):
-                diverged, message = True, f"diverged at t = {t_next:.4f} s: the state is not finite"
-                stop = k + 1
+                status, stop = STATE_NOT_FINITE, k + 1
                 break
             if largest > divergence_bound:
-                diverged = True
-                message = (
-                    f"diverged at t = {t_next:.4f} s: |state| exceeded the bound "
-                    f"{divergence_bound:g}"
-                )
-                stop = k + 1
+                status, stop = BOUND_EXCEEDED, k + 1
                 break
             q, dq = x[:n], x[n:]
             if progress is not None and (k + 1) % 1000 == 0:
@@ -273,8 +313,8 @@ def _simulate_reference(
         signals=logged,
         joint_units=tuple(getattr(plant.model, "joint_units", ())),
         dt_control=dt_control,
-        diverged=diverged,
-        message=message,
+        diverged=status != OK,
+        message=divergence_message(status, stop - 1, dt_control, divergence_bound),
     )
 
 

@@ -51,14 +51,14 @@ def run(name: str, *, engine: str, t_final: float | None = None) -> Any:
     from robustarm.config import load_experiment
     from robustarm.config.builders import build
     from robustarm.experiments import bundled_experiments
-    from robustarm.simulate import simulate
+    from robustarm.simulate import run_simulation
 
     config = load_experiment(bundled_experiments()[name])
     if t_final is not None:
         sim = dataclasses.replace(config.simulation, t_final=t_final)
         config = dataclasses.replace(config, simulation=sim)
     e = build(config)
-    return simulate(e.plant, e.controller, e.trajectory, engine=engine, **e.options)
+    return run_simulation(e.plant, e.controller, e.trajectory, e.options, engine=engine)
 
 
 def cases() -> list[tuple[str, str, str, float | None]]:

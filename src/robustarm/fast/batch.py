@@ -8,10 +8,10 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.engine import divergence_message, sample_references, unpack_signals
-from robustarm.fast.packing import OK, ROBUST, TREE, compiled_module, prepare
+from robustarm.fast.engine import sample_references, unpack_signals
+from robustarm.fast.packing import ROBUST, compiled_module, prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE, finish_running_metrics
-from robustarm.options import check_options
+from robustarm.options import OK, check_options, divergence_message
 from robustarm.plant import Plant
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
@@ -166,17 +166,21 @@ def simulate_batch(
     status = np.zeros(B, dtype=np.int64)
     last = np.zeros(B, dtype=np.int64)
     rho_final = np.zeros(B)
-    compiled = compiled_module()
-    buffers = compiled.scratch(n, (B,), tree=TREE in (pmodel.kind, pctrl.model.kind))
+    loops = compiled_module()
     import numba
+
+    from robustarm.fast.compiled import scratch
+
+    buffers = scratch(n, (B,), tree=pmodel.is_tree or pctrl.model.is_tree)
+    run_batch = loops.batch_loop(pctrl.kind, pctrl.model.family, pmodel.family)
 
     previous = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))
     try:
-        compiled.run_batch(
-            pctrl.model.kind, model_theta, pctrl.model.fv, pctrl.model.fs, pmodel.kind,
-            plant_theta, pmodel.fv, pmodel.fs, pctrl.kind, pctrl.Kp, pctrl.Kd, pctrl.Q, cpar,
+        run_batch(
+            model_theta, pctrl.model.fv, pctrl.model.fs, plant_theta, pmodel.fv, pmodel.fs,
+            pctrl.Kp, pctrl.Kd, pctrl.Q, cpar,
             pctrl.rho_law, pctrl.kp_gain, pctrl.kd_gain, refs, float(dt_control), int(substeps),
             float(divergence_bound), int(log_every),
             float(t_all[0] + (1 - late_fraction) * (t_all[-1] - t_all[0])),

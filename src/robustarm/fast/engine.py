@@ -12,18 +12,9 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.packing import (
-    BOUND_EXCEEDED,
-    OK,
-    STATE_NOT_FINITE,
-    TORQUE_NOT_FINITE,
-    TREE,
-    PackedController,
-    PackedModel,
-    compiled_module,
-    prepare,
-)
+from robustarm.fast.packing import PackedController, PackedModel, compiled_module, prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE
+from robustarm.options import OK, divergence_message
 from robustarm.plant import Plant
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
@@ -40,17 +31,6 @@ def sample_references(trajectory: Trajectory, t: Array, n: int) -> tuple[Any, Ar
             f"the trajectory gives {refs.shape[1:]} references: expected {(t.size, n)}"
         )
     return ref, refs
-
-
-def divergence_message(status: int, k: int, dt_control: float, bound: float) -> str:
-    if status == TORQUE_NOT_FINITE:
-        return f"diverged at t = {k * dt_control:.4f} s: the torque is not finite"
-    t_next = (k + 1) * dt_control
-    if status == STATE_NOT_FINITE:
-        return f"diverged at t = {t_next:.4f} s: the state is not finite"
-    if status == BOUND_EXCEEDED:
-        return f"diverged at t = {t_next:.4f} s: |state| exceeded the bound {bound:g}"
-    return ""
 
 
 def unpack_signals(
@@ -72,27 +52,29 @@ def simulate_compiled(
     plant: Plant,
     controller: Controller,
     trajectory: Trajectory,
+    options: Any,
     *,
-    steps: int,
-    dt_control: float,
-    substeps: int,
     q: Array,
     dq: Array,
-    divergence_bound: float,
     progress: Callable[[int, int], None] | None = None,
     packed: tuple[PackedModel, PackedController] | str | None = None,
 ) -> Result:
     """The compiled path of :func:`robustarm.simulate.simulate` (the same Result to rounding).
 
-    ``progress`` is called after the run (which takes milliseconds) with the same arguments the
-    reference loop would have passed along the way. ``packed``: :func:`prepare`'s answer.
+    options : a :class:`robustarm.simulate.SimulationOptions` (this layer sits below it);
+    q, dq : the initial state. ``progress`` is called after the run (which takes milliseconds)
+    with the same arguments the reference loop would have passed along the way. ``packed``:
+    :func:`prepare`'s answer.
     """
+    steps, dt_control, bound = options.steps, options.dt_control, options.divergence_bound
     if packed is None:
         packed = prepare(plant, controller)
     if isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this plant and controller: {packed}")
     pmodel, pctrl = packed
-    compiled = compiled_module()
+    loops = compiled_module()
+    from robustarm.fast.compiled import scratch
+
     n = plant.n
     t = np.arange(steps + 1) * dt_control
     ref, refs = sample_references(trajectory, t, n)
@@ -101,12 +83,13 @@ def simulate_compiled(
     series = np.empty((3, T, n))
     signals = np.empty((pctrl.n_signals, T))
     acc = np.zeros((RUNNING_ROWS, n))
-    buffers = compiled.scratch(n, tree=TREE in (pmodel.kind, pctrl.model.kind))
+    buffers = scratch(n, tree=pmodel.is_tree or pctrl.model.is_tree)
     ref0 = type(ref)(ref.q[0], ref.dq[0], ref.ddq[0])
-    status, k, _rho = compiled.run_one(
-        pctrl.model.spec(), pmodel.spec(), pctrl.kind, pctrl.Kp, pctrl.Kd, pctrl.Q,
+    run_one = loops.single_loop(pctrl.kind, pctrl.model.family, pmodel.family)
+    status, k, _rho = run_one(
+        pctrl.model.spec(), pmodel.spec(), pctrl.Kp, pctrl.Kd, pctrl.Q,
         pctrl.initial_params(q, dq, ref0), pctrl.rho_law, pctrl.kp_gain, pctrl.kd_gain, refs,
-        float(dt_control), int(substeps), float(divergence_bound), 1, 0.0, SETTLING_TOLERANCE,
+        float(dt_control), int(options.substeps), float(bound), 1, 0.0, SETTLING_TOLERANCE,
         x, series, signals, acc, False, *buffers,
     )  # fmt: skip
     stop = k + 1
@@ -126,8 +109,8 @@ def simulate_compiled(
         joint_units=tuple(getattr(plant.model, "joint_units", ())),
         dt_control=dt_control,
         diverged=status != OK,
-        message=divergence_message(status, k, dt_control, divergence_bound),
+        message=divergence_message(status, k, dt_control, bound),
     )
 
 
-__all__ = ["divergence_message", "sample_references", "simulate_compiled", "unpack_signals"]
+__all__ = ["sample_references", "simulate_compiled", "unpack_signals"]

@@ -21,6 +21,17 @@ from typing import Any, Literal
 import numpy as np
 
 from robustarm.control.base import Controller
+from robustarm.fast.packed import (
+    AdaptiveRhoPacked,
+    BoundRhoPacked,
+    ConstantGainPacked,
+    DerivativeGainPacked,
+    FixedRhoPacked,
+    ProportionalGainPacked,
+    ScaraPacked,
+    TreePacked,
+    TwoLinkPacked,
+)
 from robustarm.models.base import Model
 from robustarm.plant import Plant
 from robustarm.types import Array
@@ -28,12 +39,9 @@ from robustarm.types import Array
 Engine = Literal["auto", "compiled", "reference"]
 ENGINES: tuple[Engine, ...] = ("auto", "compiled", "reference")
 
-# The codes of robustarm.fast.compiled, repeated here so that packing needs no numba.
-TWO_LINK, SCARA, TREE = 0, 1, 2
+# The laws the compiled loop knows (robustarm.fast.loops builds one loop per law and family).
 CT, ROBUST, PD_PLUS = 0, 1, 2
-RHO_FIXED, RHO_BOUND, RHO_ADAPTIVE = 0, 1, 2
-GAIN_CONSTANT, GAIN_PROPORTIONAL, GAIN_DERIVATIVE = 0, 1, 2
-OK, TORQUE_NOT_FINITE, STATE_NOT_FINITE, BOUND_EXCEEDED = 0, 1, 2, 3
+LAWS = ("computed_torque", "robust", "pd_plus")
 
 
 @functools.cache
@@ -45,10 +53,10 @@ def numba_available() -> bool:
 
 
 def compiled_module() -> Any:
-    """The compiled loop module (imported on first use: importing it imports numba)."""
-    from robustarm.fast import compiled
+    """The compiled loops' module (imported on first use: importing it imports numba)."""
+    from robustarm.fast import loops
 
-    return compiled
+    return loops
 
 
 # -- packing -----------------------------------------------------------------------------------
@@ -56,15 +64,21 @@ def compiled_module() -> Any:
 
 @dataclass(frozen=True)
 class PackedModel:
-    """A model as the compiled loop sees it: kind, packed parameters theta (P,), friction."""
+    """A model as the compiled loop sees it: its family (a class of robustarm.fast.packed),
+    packed parameters theta (P,), friction."""
 
-    kind: int
+    family: type
     theta: Array
     fv: Array
     fs: Array
 
-    def spec(self, theta: Array | None = None) -> tuple[int, Array, Array, Array]:
-        return (self.kind, self.theta if theta is None else theta, self.fv, self.fs)
+    def spec(self, theta: Array | None = None) -> Any:
+        """The family's packed tuple (with other parameters ``theta``)."""
+        return self.family(self.theta if theta is None else theta, self.fv, self.fs)
+
+    @property
+    def is_tree(self) -> bool:
+        return self.family is TreePacked
 
 
 def _friction_arrays(model: Any, n: int) -> tuple[Array, Array]:
@@ -79,11 +93,11 @@ def pack_model(model: Model) -> PackedModel | str:
     from robustarm.models.closed_form.scara import ScaraArm
     from robustarm.models.closed_form.two_link import TwoLinkArm
 
-    kind: int
+    family: type
     if type(model) is TwoLinkArm:
-        kind, theta = TWO_LINK, model.theta
+        family, theta = TwoLinkPacked, model.theta
     elif type(model) is ScaraArm:
-        kind, theta = SCARA, model.theta
+        family, theta = ScaraPacked, model.theta
     elif type(model).__name__ == "PinocchioModel":
         from robustarm.fast.tree_pack import pack_tree
         from robustarm.models.tree.model import PinocchioModel
@@ -93,26 +107,27 @@ def pack_model(model: Model) -> PackedModel | str:
         packed = pack_tree(model.tree)
         if isinstance(packed, str):
             return f"the Pinocchio tree: {packed}"
-        kind, theta = TREE, packed
+        family, theta = TreePacked, packed
     else:
         return f"no compiled form of the model {type(model).__name__}"
     fv, fs = _friction_arrays(model, model.n)
-    return PackedModel(kind, np.ascontiguousarray(theta, dtype=float), fv, fs)
+    return PackedModel(family, np.ascontiguousarray(theta, dtype=float), fv, fs)
 
 
 @dataclass(frozen=True)
 class PackedController:
-    """A controller as the compiled loop sees it (see robustarm.fast.compiled.run_one)."""
+    """A controller as the compiled loop sees it (see robustarm.fast.loops); ``signals``: the
+    logged fields of the controller's state class (names and per-sample shapes)."""
 
-    kind: int
+    kind: int  # CT, ROBUST or PD_PLUS
     model: PackedModel
     Kp: Array
     Kd: Array
     Q: Array
     params: Array  # [‖K‖, ε, V̇ from the plant (1/0), ρ(0), V(0), V̇ filter τ_f (0: none), V̇(0)]
-    rho_law: tuple[int, Array]
-    kp_gain: tuple[int, Array, Array]
-    kd_gain: tuple[int, Array, Array]
+    rho_law: Any  # a ρ law of robustarm.fast.packed
+    kp_gain: Any  # a gain of robustarm.fast.packed
+    kd_gain: Any
     signals: tuple[tuple[str, tuple[int, ...]], ...]  # logged names and per-sample shapes
     controller: Any = field(repr=False)
 
@@ -129,22 +144,24 @@ class PackedController:
         return params
 
 
-def _pack_rho(law: Any) -> tuple[int, Array] | str:
+def _pack_rho(law: Any) -> Any:
     from robustarm.control.rho import AdaptiveRho, BoundRho, FixedRho
 
     if type(law) is FixedRho:
-        return RHO_FIXED, np.array([law.rho], dtype=float)
+        return FixedRhoPacked(np.array([law.rho], dtype=float))
     if type(law) is BoundRho:
-        return RHO_BOUND, np.array([law.alpha, law.Q_M, law.Phi, law.B_M], dtype=float)
+        return BoundRhoPacked(np.array([law.alpha, law.Q_M, law.Phi, law.B_M], dtype=float))
     if type(law) is AdaptiveRho:
-        return RHO_ADAPTIVE, np.array(
-            [law.rate, law.rho0, law.dead_zone, law.vdot_threshold, law.leakage, law.rho_max],
-            dtype=float,
+        return AdaptiveRhoPacked(
+            np.array(
+                [law.rate, law.rho0, law.dead_zone, law.vdot_threshold, law.leakage, law.rho_max],
+                dtype=float,
+            )
         )
     return f"no compiled form of the rho law {type(law).__name__}"
 
 
-def _pack_gain(gain: Any, n: int) -> tuple[int, Array, Array] | str:
+def _pack_gain(gain: Any, n: int) -> Any:
     from robustarm.control.gains import (
         ConstantGain,
         NonlinearDerivativeGain,
@@ -153,14 +170,26 @@ def _pack_gain(gain: Any, n: int) -> tuple[int, Array, Array] | str:
 
     P = np.zeros((3, n))
     if type(gain) is ConstantGain:
-        return GAIN_CONSTANT, np.ascontiguousarray(gain.K, dtype=float), P
+        return ConstantGainPacked(np.ascontiguousarray(gain.K, dtype=float), P)
     if type(gain) is NonlinearProportionalGain:
         P[0], P[1] = gain.k, gain.c
-        return GAIN_PROPORTIONAL, np.ascontiguousarray(gain.off_diagonal, dtype=float), P
+        return ProportionalGainPacked(np.ascontiguousarray(gain.off_diagonal, dtype=float), P)
     if type(gain) is NonlinearDerivativeGain:
         P[0], P[1], P[2] = gain.h, gain.r, gain.s
-        return GAIN_DERIVATIVE, np.zeros((n, n)), P
+        return DerivativeGainPacked(np.zeros((n, n)), P)
     return f"no compiled form of the gain {type(gain).__name__}"
+
+
+def logged_layout(controller: Controller, n: int) -> tuple[tuple[str, tuple[int, ...]], ...]:
+    """The names and per-sample shapes of what the reference loop logs for ``controller``:
+    the fields of its state class (:func:`~robustarm.control.base.logged_signals`), read from
+    the state it starts from at rest."""
+    from robustarm.control.base import logged_signals
+    from robustarm.trajectories import Reference
+
+    zeros = np.zeros(n)
+    state = controller.init(zeros, zeros, Reference(zeros, zeros, zeros))
+    return tuple((name, np.shape(value)) for name, value in logged_signals(state).items())
 
 
 def pack_controller(controller: Controller) -> PackedController | str:
@@ -176,15 +205,17 @@ def pack_controller(controller: Controller) -> PackedController | str:
     if isinstance(model, str):
         return f"the controller's model: {model}"
     n = model_of.n
-    none_gain: tuple[int, Array, Array] = (GAIN_CONSTANT, np.zeros((n, n)), np.zeros((3, n)))
-    none_rho: tuple[int, Array] = (RHO_FIXED, np.zeros(1))
+    # What a law does not read: typed like the real ones, so each loop compiles one way.
+    none_gain = ConstantGainPacked(np.zeros((n, n)), np.zeros((3, n)))
+    none_rho = FixedRhoPacked(np.zeros(1))
     zeros = np.zeros((n, n))
     params = np.zeros(7)
+    signals = logged_layout(controller, n)
     c: Any = controller
     if type(controller) is ComputedTorque:
         return PackedController(
             CT, model, _c(c.Kp), _c(c.Kd), np.zeros((2 * n, 2 * n)), params, none_rho,
-            none_gain, none_gain, (("y", (n,)),), controller,
+            none_gain, none_gain, signals, controller,
         )  # fmt: skip
     if type(controller) is RobustInverseDynamics:
         rho = _pack_rho(c.rho_law)
@@ -192,7 +223,6 @@ def pack_controller(controller: Controller) -> PackedController | str:
             return rho
         params[:3] = c.K_norm, c.epsilon, float(c.vdot_source == "plant_acceleration")
         params[5] = c.filter_time
-        signals = (("rho", ()), ("V", ()), ("Vdot", ()), ("z", (n,)), ("w", (n,)))
         return PackedController(
             ROBUST, model, _c(c.Kp), _c(c.Kd), _c(c.Q), params, rho, none_gain, none_gain,
             signals, controller,
@@ -201,10 +231,9 @@ def pack_controller(controller: Controller) -> PackedController | str:
     for gain in (kp, kd):
         if isinstance(gain, str):
             return gain
-    assert not isinstance(kp, str) and not isinstance(kd, str)
     return PackedController(
         PD_PLUS, model, zeros, zeros, np.zeros((2 * n, 2 * n)), params, none_rho, kp, kd,
-        (("Kp", (n, n)), ("Kd", (n, n))), controller,
+        signals, controller,
     )  # fmt: skip
 
 
@@ -243,4 +272,16 @@ def compiled_support(plant: Plant, controller: Controller) -> str | None:
     return packed if isinstance(packed, str) else None
 
 
-__all__ = ["ENGINES", "Engine", "compiled_support", "pack_controller", "pack_model", "prepare"]
+__all__ = [
+    "CT",
+    "ENGINES",
+    "LAWS",
+    "PD_PLUS",
+    "ROBUST",
+    "Engine",
+    "compiled_support",
+    "logged_layout",
+    "pack_controller",
+    "pack_model",
+    "prepare",
+]

@@ -27,7 +27,7 @@ from robustarm.config.builders.robot import PAYLOAD_FIELD
 from robustarm.control import RobustInverseDynamics
 from robustarm.output.plots.run import save_plots
 from robustarm.result import Result
-from robustarm.simulate import simulate
+from robustarm.simulate import run_simulation
 
 
 def _fields(table: Any) -> str:
@@ -93,12 +93,12 @@ def run_experiment(
 ) -> tuple[Experiment, Result]:
     """Build and simulate one experiment."""
     experiment = build(config)
-    result = simulate(
+    result = run_simulation(
         experiment.plant,
         experiment.controller,
         experiment.trajectory,
+        experiment.options,
         progress=progress,
-        **experiment.options,
     )
     return experiment, result
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -48,8 +47,8 @@ from robustarm.control.pd_gravity import PDGravity
 from robustarm.control.sliding_mode import SlidingMode
 from robustarm.control.slotine_li import SlotineLi
 from robustarm.models.base import Model
-from robustarm.options import check_options
 from robustarm.plant import Plant
+from robustarm.simulate import SimulationOptions
 from robustarm.trajectories import Hold, Quintic, Sinusoid, Trajectory
 
 
@@ -62,7 +61,7 @@ class Experiment:
     model: Model
     controller: Controller
     trajectory: Trajectory
-    options: dict[str, Any]
+    options: SimulationOptions
 
 
 def build_trajectory(config: TrajectoryConfig) -> Trajectory:
@@ -158,18 +157,17 @@ def build(config: ExperimentConfig) -> Experiment:
         value = getattr(sim, name)
         if value is not None and len(value) != n:
             raise ConfigError(f"simulation.{name} = {list(value)}: expected {n} values")
-    options = {
-        "t_final": sim.t_final,
-        "dt_control": sim.dt_control,
-        "substeps": sim.substeps,
-        "q0": None if sim.q0 is None else np.asarray(sim.q0),
-        "dq0": None if sim.dq0 is None else np.asarray(sim.dq0),
-        "divergence_bound": sim.divergence_bound,
-        "sensors": build_sensors(config, n),
-        "delay_samples": sim.delay_samples,
-    }
     try:
-        check_options(sim.t_final, sim.dt_control, sim.substeps, sim.divergence_bound)
+        options = SimulationOptions(
+            t_final=sim.t_final,
+            dt_control=sim.dt_control,
+            substeps=sim.substeps,
+            q0=None if sim.q0 is None else np.asarray(sim.q0),
+            dq0=None if sim.dq0 is None else np.asarray(sim.dq0),
+            divergence_bound=sim.divergence_bound,
+            sensors=build_sensors(config, n),
+            delay_samples=sim.delay_samples,
+        )
     except ValueError as exc:
         raise ConfigError(f"simulation.{exc}") from None
     plant = build_plant(config, plant_model, after_change)

@@ -26,7 +26,7 @@ import numpy as np
 from robustarm.config.builders import Experiment
 from robustarm.fast.batch import simulate_batch
 from robustarm.fast.packing import PackedController, PackedModel, prepare
-from robustarm.simulate import simulate
+from robustarm.simulate import run_simulation
 
 Metrics = dict[str, Any]
 
@@ -39,8 +39,7 @@ def _packed(experiment: Experiment) -> tuple[PackedModel, PackedController] | No
     """The compiled loop's plant and controller, or None where the run needs the reference
     loop (sensors and the computation delay are simulate options the batch path lacks)."""
     options = experiment.options
-    sensors = options.get("sensors")
-    if (sensors is not None and sensors.active) or options.get("delay_samples", 0):
+    if (options.sensors is not None and options.sensors.active) or options.delay_samples:
         return None
     packed = prepare(experiment.plant, experiment.controller)
     return None if isinstance(packed, str) else packed
@@ -64,27 +63,27 @@ def _key(experiment: Experiment, packed: Packed | None) -> Hashable | None:
     plant, c = packed
     options = experiment.options
     return (
-        plant.kind,
+        plant.family,
         plant.theta.shape,
         c.model.theta.shape,
         _bytes(plant.fv, plant.fs),
         c.kind,
-        c.model.kind,
+        c.model.family,
         _bytes(c.model.fv, c.model.fs, c.Kp, c.Kd, c.Q, c.params),
-        c.rho_law[0],
-        _bytes(c.rho_law[1]),
-        tuple((g[0], *_bytes(g[1], g[2])) for g in (c.kp_gain, c.kd_gain)),
+        type(c.rho_law),
+        _bytes(*c.rho_law),
+        tuple((type(g), *_bytes(*g)) for g in (c.kp_gain, c.kd_gain)),
         # The references are computed from the trajectory's config (a frozen dataclass).
         repr(experiment.config.trajectory),
         tuple(
-            (name, options[name])
+            (name, getattr(options, name))
             for name in ("t_final", "dt_control", "substeps", "divergence_bound")
         ),
     )
 
 
 def _initial(experiments: Sequence[Experiment], name: str, n: int) -> np.ndarray:
-    rows = [e.options[name] for e in experiments]
+    rows = [getattr(e.options, name) for e in experiments]
     return np.stack([np.zeros(n) if r is None else np.asarray(r, dtype=float) for r in rows])
 
 
@@ -102,10 +101,10 @@ def _batch_metrics(
         first.plant,
         first.controller,
         first.trajectory,
-        t_final=options["t_final"],
-        dt_control=options["dt_control"],
-        substeps=options["substeps"],
-        divergence_bound=options["divergence_bound"],
+        t_final=options.t_final,
+        dt_control=options.dt_control,
+        substeps=options.substeps,
+        divergence_bound=options.divergence_bound,
         plant_params=plant_rows,
         model_params=model_rows,
         q0=_initial(experiments, "q0", n),
@@ -148,5 +147,5 @@ def chunk_metrics(experiments: Sequence[Experiment], *, threads: int = 1) -> lis
             out[i] = metrics
     for i in alone:
         e = experiments[i]
-        out[i] = simulate(e.plant, e.controller, e.trajectory, **e.options).metrics()
+        out[i] = run_simulation(e.plant, e.controller, e.trajectory, e.options).metrics()
     return [m for m in out if m is not None]
