@@ -128,6 +128,39 @@ def test_bad_options(bad) -> None:
         simulate(PLANT, ComputedTorque(TwoLinkArm(), KP, KD), seed_reference(), **options)
 
 
+@pytest.mark.parametrize(
+    "bad",
+    [{"dt_control": -1e-3}, {"t_final": 0.0}, {"substeps": 0}, {"t_final": 1.0005},
+     {"divergence_bound": 0.0}, {"delay_samples": 2}],
+)  # fmt: skip
+def test_simulation_options_are_checked_when_made_and_replaced(bad) -> None:
+    import dataclasses
+
+    from robustarm.simulate import SimulationOptions
+
+    good = SimulationOptions(t_final=1.0)
+    assert good.steps == 1000 and good.substeps == 1
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        SimulationOptions(**({"t_final": 1.0} | bad))
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        dataclasses.replace(good, **bad)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        good.t_final = 2.0  # type: ignore[misc]
+
+
+def test_run_simulation_with_options_equals_simulate_with_keywords() -> None:
+    from robustarm.simulate import SimulationOptions, run_simulation
+
+    c = RobustInverseDynamics(TwoLinkArm().replace(a1=0.5), KP, KD, AdaptiveRho(100))
+    keywords = {"t_final": 0.3, "dt_control": 2e-3, "substeps": 2, "q0": np.array([0.1, 0.2])}
+    for engine in ("reference", "compiled"):
+        a = simulate(PLANT, c, seed_reference(), engine=engine, **keywords)  # type: ignore[arg-type]
+        b = run_simulation(PLANT, c, seed_reference(), SimulationOptions(**keywords), engine=engine)
+        np.testing.assert_array_equal(a.q, b.q)
+        np.testing.assert_array_equal(a.signals["rho"], b.signals["rho"])
+        assert a.t.size == 151 and a.q[0].tolist() == [0.1, 0.2]
+
+
 def test_save_and_load_round_trip(tmp_path) -> None:
     c = RobustInverseDynamics(TwoLinkArm(), KP, KD, AdaptiveRho(10))
     r = simulate(PLANT, c, seed_reference(), t_final=0.2)

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from robustarm.kernels import kernel
 from robustarm.types import Array
 
 METRIC_NAMES = (
@@ -87,6 +88,47 @@ def to_json(metrics: dict[str, Any]) -> dict[str, Any]:
 ACC_SUM_SQ, ACC_MAX, ACC_LATE_SUM_SQ, ACC_LATE_MAX, ACC_FINAL = 0, 1, 2, 3, 4
 ACC_MAX_TAU, ACC_TV, ACC_EFFORT, ACC_LATE_COUNT, ACC_LAST_OUT = 5, 6, 7, 8, 9
 RUNNING_ROWS = 10  # rows; the scalars (effort, late count, last index outside) sit in column 0
+
+
+@kernel
+def accumulate_sample(
+    acc: Array,
+    k: int,
+    t: float,
+    t_prev: float,
+    late: bool,
+    q_d: Array,
+    q: Array,
+    tau: Array,
+    tau_prev: Array,
+    tolerance: float,
+) -> None:
+    """Add sample k (time t, the previous at t_prev) to the accumulator acc (RUNNING_ROWS, n):
+    the running form of :func:`tracking_metrics` (e = q_d − q; τ_{k−1} held over
+    [t_{k−1}, t_k) for the effort). tau_prev (n,) holds τ_{k−1} and is overwritten with τ_k."""
+    n = q.shape[0]
+    outside = False
+    for i in range(n):
+        err = q_d[i] - q[i]
+        a = abs(err)
+        acc[ACC_SUM_SQ, i] += err * err
+        acc[ACC_MAX, i] = max(acc[ACC_MAX, i], a)
+        if late:
+            acc[ACC_LATE_SUM_SQ, i] += err * err
+            acc[ACC_LATE_MAX, i] = max(acc[ACC_LATE_MAX, i], a)
+        acc[ACC_FINAL, i] = a
+        acc[ACC_MAX_TAU, i] = max(acc[ACC_MAX_TAU, i], abs(tau[i]))
+        if k > 0:
+            acc[ACC_TV, i] += abs(tau[i] - tau_prev[i])
+            acc[ACC_EFFORT, 0] += tau_prev[i] ** 2 * (t - t_prev)
+        tau_prev[i] = tau[i]
+        outside = outside or a > tolerance
+    if late:
+        acc[ACC_LATE_COUNT, 0] += 1.0
+    if outside:
+        acc[ACC_LAST_OUT, 0] = k
+    elif k == 0:
+        acc[ACC_LAST_OUT, 0] = -1.0
 
 
 def finish_running_metrics(

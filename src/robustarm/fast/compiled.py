@@ -27,7 +27,8 @@ import numba
 import numpy as np
 from numba.extending import overload, register_jitable
 
-import robustarm.integrators  # noqa: F401  (its kernels, marked on import, are registered below)
+import robustarm.integrators  # noqa: F401  (kernels marked on import, registered below)
+import robustarm.metrics  # noqa: F401
 from robustarm import kernels as ops
 from robustarm.control import base as control_base
 from robustarm.control import gains as control_gains

@@ -29,18 +29,7 @@ from robustarm.fast import compiled
 from robustarm.fast.compiled import FAMILIES, GAINS, OPTIONS, RHO_LAWS, state_derivative
 from robustarm.fast.packing import CT, LAWS, PD_PLUS, ROBUST
 from robustarm.integrators import rk4_combine, rk4_stage
-from robustarm.metrics import (
-    ACC_EFFORT,
-    ACC_FINAL,
-    ACC_LAST_OUT,
-    ACC_LATE_COUNT,
-    ACC_LATE_MAX,
-    ACC_LATE_SUM_SQ,
-    ACC_MAX,
-    ACC_MAX_TAU,
-    ACC_SUM_SQ,
-    ACC_TV,
-)
+from robustarm.metrics import accumulate_sample
 from robustarm.options import BOUND_EXCEEDED, OK, STATE_NOT_FINITE, TORQUE_NOT_FINITE
 
 
@@ -96,7 +85,6 @@ def _make_run_one(law: int, stamp: int) -> Any:
         K_norm, epsilon, from_plant, filter_time = cpar[0], cpar[1], cpar[2] > 0, cpar[5]
         # ρ, V and V̇ are carried from sample to sample as RobustState carries them.
         rho, V, Vdot, t_prev = cpar[3], cpar[4], cpar[6], np.nan
-        last_out = -1.0
         for k in range(steps + 1):
             t = k * dt
             q_d, dq_d, ddq_d = refs[0, k], refs[1, k], refs[2, k]
@@ -114,29 +102,9 @@ def _make_run_one(law: int, stamp: int) -> Any:
                     model, kp_gain, kd_gain, q, dq, q_d, dq_d, ddq_d, e, de, Bm, Cm, gv, Kpm,
                     Kdm, tau, work,
                 )  # fmt: skip
-            if with_metrics:  # the running form of metrics.tracking_metrics
+            if with_metrics:
                 late = t >= late_start
-                outside = False
-                for i in range(n):
-                    err = q_d[i] - q[i]
-                    a = abs(err)
-                    acc[ACC_SUM_SQ, i] += err * err
-                    acc[ACC_MAX, i] = max(acc[ACC_MAX, i], a)
-                    if late:
-                        acc[ACC_LATE_SUM_SQ, i] += err * err
-                        acc[ACC_LATE_MAX, i] = max(acc[ACC_LATE_MAX, i], a)
-                    acc[ACC_FINAL, i] = a
-                    acc[ACC_MAX_TAU, i] = max(acc[ACC_MAX_TAU, i], abs(tau[i]))
-                    if k > 0:
-                        acc[ACC_TV, i] += abs(tau[i] - tau_prev[i])
-                        acc[ACC_EFFORT, 0] += tau_prev[i] ** 2 * (t - (k - 1) * dt)
-                    tau_prev[i] = tau[i]
-                    outside = outside or a > tolerance
-                if late:
-                    acc[ACC_LATE_COUNT, 0] += 1.0
-                if outside:
-                    last_out = k
-                acc[ACC_LAST_OUT, 0] = last_out
+                accumulate_sample(acc, k, t, (k - 1) * dt, late, q_d, q, tau, tau_prev, tolerance)
             if k % log_every == 0 and k // log_every < rows:
                 r = k // log_every
                 for i in range(n):
@@ -251,6 +219,7 @@ def loop_files(law: int, model_class: type, plant_class: type) -> list[Path]:
     roots: list[Any] = [
         (computed_torque_law, robust_law, pd_plus_law)[law],
         FAMILIES[model_class], FAMILIES[plant_class], state_derivative, rk4_stage, rk4_combine,
+        accumulate_sample,
     ]  # fmt: skip
     if law == ROBUST:
         roots.append(RHO_LAWS)
