@@ -27,8 +27,10 @@ import numba
 import numpy as np
 from numba.extending import overload, register_jitable
 
-import robustarm.integrators  # noqa: F401  (kernels marked on import, registered below)
-import robustarm.metrics  # noqa: F401
+# The kernels of these modules are marked when they are imported; import them before the
+# registration below (the models' and laws' own come with the imports that follow).
+import robustarm.integrators
+import robustarm.metrics
 from robustarm import kernels as ops
 from robustarm.control import base as control_base
 from robustarm.control import gains as control_gains
