@@ -43,9 +43,12 @@ from robustarm.models.closed_form import scara, two_link
 # increment and decrement per array argument — measured at 5–10x the kernels' arithmetic.
 OPTIONS: dict[str, Any] = {"_nrt": False, "error_model": "numpy"}
 
-# Nothing is inlined at numba's IR level: an IR-inlined kernel is typed again at every call
-# site, which measured 1.7x the compile time of a loop (two-link, robust law) for the same run
-# time as leaving the calls to LLVM.
+# Only the plant's dynamics on the RK4 path (state_derivative -> plant_acceleration_into ->
+# the family's forward_dynamics) is inlined at numba's IR level: LLVM's inliner declines calls
+# with this many (exploded array) arguments. An IR-inlined kernel is typed again at every call
+# site. Measured on the two-link robust loop (CPU seconds, a loaded 2-core machine): this
+# choice 16 s to compile; inlining the laws as well 24 s for runs ~15 % shorter; inlining
+# nothing ~13 s for runs ~50 % longer.
 for _f in ops.KERNELS:
     register_jitable(**OPTIONS)(_f)
 
@@ -153,7 +156,9 @@ def closed_form_family(module: ModuleType) -> Family:
                 cd += C[i, j] * dq[j]
             nb[i] = (cd + friction_entry(model.fv[i], model.fs[i], dq[i])) + g[i]
 
-    return Family(*(jitable(f) for f in (inverse_dynamics, forward_dynamics, mass_and_bias, terms)))
+    inline = register_jitable(inline="always", **OPTIONS)
+    return Family(jitable(inverse_dynamics), inline(forward_dynamics), jitable(mass_and_bias),
+                  jitable(terms))  # fmt: skip
 
 
 def _tree_inverse_dynamics(model: Any, q: Any, dq: Any, y: Any, out: Any, work: Any) -> None:
@@ -270,7 +275,8 @@ SUBSTITUTES: dict[str, Callable[..., Any]] = {
 if set(SUBSTITUTES) != set(ops.BOUNDARIES):
     raise RuntimeError(f"compiled substitutes {sorted(SUBSTITUTES)} != {sorted(ops.BOUNDARIES)}")
 for _name, _choose in SUBSTITUTES.items():
-    overload(ops.BOUNDARIES[_name], strict=False, jit_options=_JIT)(_choose)
+    _inline = "always" if _name == "plant_acceleration_into" else "never"
+    overload(ops.BOUNDARIES[_name], strict=False, jit_options=_JIT, inline=_inline)(_choose)
 
 
 def state_derivative(plant: Any, x: Any, tau: Any, out: Any, work: Any) -> None:
@@ -281,7 +287,7 @@ def state_derivative(plant: Any, x: Any, tau: Any, out: Any, work: Any) -> None:
     control_base.plant_acceleration_into(plant, x[:n], x[n:], tau, out[n:], work)
 
 
-jitable(state_derivative)
+register_jitable(inline="always", **OPTIONS)(state_derivative)
 
 
 def scratch(n: int, batch: tuple[int, ...] = (), *, tree: bool = False) -> tuple[Any, ...]:
