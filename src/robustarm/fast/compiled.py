@@ -275,7 +275,7 @@ SUBSTITUTES: dict[str, Callable[..., Any]] = {
 if set(SUBSTITUTES) != set(ops.BOUNDARIES):
     raise RuntimeError(f"compiled substitutes {sorted(SUBSTITUTES)} != {sorted(ops.BOUNDARIES)}")
 for _name, _choose in SUBSTITUTES.items():
-    _inline = "always" if _name == "plant_acceleration_into" else "never"
+    _inline: Any = "always" if _name == "plant_acceleration_into" else "never"
     overload(ops.BOUNDARIES[_name], strict=False, jit_options=_JIT, inline=_inline)(_choose)
 
 
