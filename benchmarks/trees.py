@@ -97,7 +97,10 @@ def _per_call(plant: Any, calls: int) -> list[tuple[str, float, float]]:
     from robustarm.fast import compiled, rigid_body
     from robustarm.fast.tree_pack import pack_tree
 
-    stamp = compiled.FINGERPRINT
+    # The disk-cache key of these entry points: the files the recursions they call come from.
+    stamp = compiled.fingerprint_of(
+        rigid_body.aba_into, rigid_body.rnea_into, rigid_body.crba_into, rigid_body.bias_into
+    )
 
     def loops(stamp: int) -> tuple[Any, ...]:
         def aba(theta, q, dq, tau, out, work, count):
