@@ -1,9 +1,18 @@
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from robustarm.models import TwoLinkArm, TwoLinkParams
+
+# Spawned campaign workers unpickle a task defined in a test module by its name ("tests.…" under
+# --import-mode=importlib); they inherit this process's path, which must reach the repository.
+ROOT = str(Path(__file__).resolve().parents[1])
+if ROOT not in sys.path:
+    sys.path.append(ROOT)
 
 
 @pytest.fixture
