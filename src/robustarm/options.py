@@ -26,17 +26,37 @@ def divergence_message(status: int, k: int, dt_control: float, bound: float) -> 
     return ""
 
 
+# The most RK4 steps one run may take (samples × substeps): about an hour compiled and far
+# longer on the reference loop; past it a typo (substeps = 1e20) would hang instead of failing.
+MAX_INTEGRATION_STEPS = 10**9
+
+
 def check_options(t_final: float, dt_control: float, substeps: int, bound: float) -> int:
     """The number of samples after t = 0, or ValueError naming the option that is wrong."""
     if not (np.isfinite(dt_control) and dt_control > 0):
         raise ValueError(f"dt_control = {dt_control!r}: expected a positive sample period [s]")
     if not (np.isfinite(t_final) and t_final > 0):
         raise ValueError(f"t_final = {t_final!r}: expected a positive duration [s]")
-    if int(substeps) != substeps or substeps < 1:
-        raise ValueError(f"substeps = {substeps!r}: expected an integer >= 1")
+    whole = isinstance(substeps, int | np.integer) or (
+        isinstance(substeps, float) and substeps.is_integer()
+    )
+    if isinstance(substeps, bool) or not whole or substeps < 1:
+        raise ValueError(f"substeps = {_short(substeps)}: expected an integer >= 1")
+    if substeps > MAX_INTEGRATION_STEPS:
+        raise ValueError(
+            f"substeps = {_short(substeps)}: expected at most {MAX_INTEGRATION_STEPS:.0e} RK4 "
+            "steps per sample period"
+        )
     if not bound > 0:
         raise ValueError(f"divergence_bound = {bound!r}: expected a positive number")
-    steps = round(t_final / dt_control)
+    samples = t_final / dt_control
+    if samples * substeps > MAX_INTEGRATION_STEPS:
+        raise ValueError(
+            f"t_final = {t_final!r}: t_final / dt_control × substeps = {samples * substeps:.3g} "
+            f"RK4 steps, over the {MAX_INTEGRATION_STEPS:.0e} one run may take; shorten t_final "
+            "or use fewer substeps"
+        )
+    steps = round(samples)
     if steps < 1 or abs(steps * dt_control - t_final) > 1e-9 * max(1.0, t_final):
         raise ValueError(
             f"t_final = {t_final!r} is not a whole number of sample periods dt_control = "
@@ -45,12 +65,32 @@ def check_options(t_final: float, dt_control: float, substeps: int, bound: float
     return int(steps)
 
 
+# What one logged sample of a run costs in memory [bytes], for an arm of n joints: the series
+# q, q̇, τ, q_d, q̇_d, q̈_d and up to 4n + 8 controller signals as float64, kept twice (the
+# reference loop's per-sample lists, then the Result's arrays), plus the lists' small arrays.
+def sample_bytes(n: int) -> int:
+    return 2 * 8 * (10 * n + 8) + 8 * 112
+
+
+def run_bytes(n: int, steps: int, runs: int = 1) -> float:
+    """About the memory ``runs`` runs of ``steps`` logged samples after t = 0 need [bytes]."""
+    return float(runs) * (steps + 1) * sample_bytes(n)
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:40]}… ({len(text)} characters)"
+
+
 __all__ = [
     "BOUND_EXCEEDED",
+    "MAX_INTEGRATION_STEPS",
     "OK",
     "STATE_NOT_FINITE",
     "STATUS_NAMES",
     "TORQUE_NOT_FINITE",
     "check_options",
     "divergence_message",
+    "run_bytes",
+    "sample_bytes",
 ]

@@ -38,8 +38,10 @@ from robustarm.options import (
     TORQUE_NOT_FINITE,
     check_options,
     divergence_message,
+    run_bytes,
 )
 from robustarm.plant import Plant
+from robustarm.resources import check_memory
 from robustarm.result import Result
 from robustarm.trajectories import Reference, Trajectory
 from robustarm.types import Array
@@ -105,6 +107,16 @@ class SimulationOptions:
         if q.shape != (n,) or dq.shape != (n,):
             raise ValueError(f"q0 and dq0 must each have {n} values")
         return q, dq
+
+    def check_memory(self, n: int) -> None:
+        """ValueError, with the figure and the way out, when a run of this length on an arm of
+        n joints would need more memory than :func:`robustarm.resources.memory_limit`."""
+        check_memory(
+            f"a run of {self.steps + 1:,} samples",
+            run_bytes(n, self.steps),
+            "shorten t_final or raise dt_control (a campaign or simulate_batch keeps metrics "
+            "only: keep_series = False, or every log_every-th sample)",
+        )
 
     def active_sensors(self, n: int) -> Sensors | None:
         """The sensors, or None when they would read the true state anyway."""
@@ -174,6 +186,7 @@ def run_simulation(
     if engine not in ENGINES:
         raise ValueError(f"engine = {engine!r}: expected one of {ENGINES}")
     n = plant.n
+    options.check_memory(n)
     sensors = options.active_sensors(n)
     q, dq = options.initial_state(n)
     packed: Any = "the reference engine was asked for"

@@ -55,6 +55,22 @@ CASES = [
         "disturbance.amplitude and omega: give both",
     ),
     ("not TOML", ("[controller]", "[controller"), "not valid TOML"),
+    (
+        "a run too long to integrate",
+        ("t_final = 0.01", "t_final = 1e9"),
+        "RK4 steps, over the 1e+09 one run may take",
+    ),
+    (
+        "a run too long for memory",
+        ("t_final = 0.01", "t_final = 1e5"),
+        "would need about 125 GiB of memory, over the limit of",
+    ),
+    ("substeps past any bound", ("t_final = 0.01", "t_final = 0.01\nsubsteps = 1e20"), "substeps"),
+    (
+        "a 401-digit integer",
+        ("t_final = 0.01", "t_final = 0.01\nsubsteps = 1" + "0" * 400),
+        "simulation.substeps",
+    ),
 ]
 
 
@@ -93,3 +109,13 @@ def test_a_non_xml_urdf_is_one_line_without_urdfdoms_log(tmp_path, capfd) -> Non
         f"robustarm run: error: plant.urdf: {tmp_path / 'arm.urdf'}: not a valid URDF model "
         f"(The file {tmp_path / 'arm.urdf'} does not contain a valid URDF model.)"
     ]
+
+
+def test_the_python_api_bounds_substeps_and_steps_too() -> None:
+    from robustarm.simulate import SimulationOptions
+
+    for substeps in (10**20, 10**400, 1e300):
+        with pytest.raises(ValueError, match="substeps"):
+            SimulationOptions(t_final=1.0, substeps=substeps)
+    with pytest.raises(ValueError, match="RK4 steps, over the"):
+        SimulationOptions(t_final=1e6, substeps=1000)

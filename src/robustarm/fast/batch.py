@@ -11,8 +11,9 @@ from robustarm.control.base import Controller
 from robustarm.fast.engine import sample_references, unpack_signals
 from robustarm.fast.packing import ROBUST, prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE, finish_running_metrics
-from robustarm.options import OK, check_options, divergence_message
+from robustarm.options import OK, check_options, divergence_message, run_bytes
 from robustarm.plant import Plant
+from robustarm.resources import check_memory
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
 from robustarm.types import Array
@@ -160,6 +161,11 @@ def simulate_batch(
         cpar = np.tile(pctrl.initial_params(q[0], dq[0], ref0), (B, 1))
     x = np.ascontiguousarray(np.concatenate([q, dq], axis=1))
     rows = steps // log_every + 1 if keep_series else 0
+    check_memory(
+        f"a batch of {B:,} runs keeping {rows:,} samples each",
+        run_bytes(n, max(rows - 1, 0), B) + float(steps + 1) * 3 * n * 8,  # + the references
+        "keep fewer samples (log_every, keep_series=False) or split the batch",
+    )
     series = np.full((B, 3, rows, n), np.nan)
     signals = np.full((B, pctrl.n_signals, rows), np.nan)
     acc = np.zeros((B, RUNNING_ROWS, n))

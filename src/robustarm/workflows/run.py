@@ -15,6 +15,7 @@ import numpy as np
 
 from robustarm.config import (
     ComputedTorqueConfig,
+    ConfigError,
     ExperimentConfig,
     PDPlusConfig,
     RobustConfig,
@@ -91,8 +92,13 @@ def resolved_config(experiment: Experiment) -> ExperimentConfig:
 def run_experiment(
     config: ExperimentConfig, *, progress: Callable[[int, int], None] | None = None
 ) -> tuple[Experiment, Result]:
-    """Build and simulate one experiment."""
+    """Build and simulate one experiment; ConfigError (before anything runs) when the run
+    would need more memory than the limit (:mod:`robustarm.resources`)."""
     experiment = build(config)
+    try:
+        experiment.options.check_memory(experiment.plant.n)
+    except ValueError as exc:
+        raise ConfigError(f"simulation: {exc}") from None
     result = run_simulation(
         experiment.plant,
         experiment.controller,
