@@ -71,14 +71,15 @@ def _load(args: argparse.Namespace) -> ExperimentConfig:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from robustarm.output.folders import atomic_folder, check_replaceable
+
+    config = _load(args)  # a bad file is refused before the simulation and plots are imported
+    check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
     import numpy as np
 
-    from robustarm.output.folders import atomic_folder, check_replaceable
     from robustarm.workflows.reproduce import progress_bar
     from robustarm.workflows.run import run_experiment, write_run
 
-    config = _load(args)
-    check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
     with progress_bar(config.name) as progress:
         experiment, result = run_experiment(config, progress=progress)
     with atomic_folder(args.out, force=args.force) as folder:

@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_continuous_lyapunov
 
 from robustarm.types import Array
+
+
+def _solve_continuous_lyapunov(a: Array, q: Array) -> Array:
+    # SciPy is imported when a Q is first solved for, not when the control laws are.
+    from scipy.linalg import solve_continuous_lyapunov
+
+    return np.asarray(solve_continuous_lyapunov(a, q))
 
 
 def error_system(Kp: Array, Kd: Array) -> tuple[Array, Array]:
@@ -32,5 +38,5 @@ def lyapunov_matrix(Kp: Array, Kd: Array, P: Array) -> Array:
         raise ValueError("P must be symmetric positive definite")
     if np.linalg.eigvals(H_tilde).real.max() >= 0:
         raise ValueError("H̃ is not Hurwitz: K_P and K_D must be positive definite")
-    Q = solve_continuous_lyapunov(H_tilde.T, -P)
+    Q = _solve_continuous_lyapunov(H_tilde.T, -P)
     return 0.5 * (Q + Q.T)
