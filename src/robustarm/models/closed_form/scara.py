@@ -235,6 +235,50 @@ def potential_energy(theta: Array, q: Array) -> Array:
     return g * (m1 * z1 + m2 * z2 + m3 * (z3 + d3) + m4 * (z4 + d3) + m_p * (z_p + d3))
 
 
+PARAMETER_VECTOR_NAMES = ("J_1", "m_2", "m_2·l_2", "J_2", "M", "I_3", "I_4")
+"""π of :func:`parameter_vector`: J_1 = I1 + m1 l1², m2, m2 l2, J_2 = I2 + m2 l2², the mass
+M = m3 + m4 + m_p carried by the quill, I3, I4."""
+
+DYNAMIC_FIELDS = ("l1", "l2", "m1", "m2", "m3", "m4", "I1", "I2", "I3", "I4")
+"""The parameters π depends on; a_i and g fix Y (the heights z_i only enter U's constant)."""
+
+
+def parameter_vector(theta: Array) -> Array:
+    """π : (..., 7), in which B, C and g above are linear (names :data:`PARAMETER_VECTOR_NAMES`)."""
+    _a1, _a2, l1, l2, m1, m2, m3, m4, I1, I2, I3, I4, *_z, _g, m_p, _zp = _unpack(theta)
+    return np.stack(
+        np.broadcast_arrays(
+            I1 + m1 * l1**2, m2, m2 * l2, I2 + m2 * l2**2, m3 + m4 + m_p, I3, I4
+        ),
+        axis=-1,
+    )
+
+
+def regressor(theta: Array, q: Array, dq: Array, ddq: Array) -> Array:
+    """Y(q, q̇, q̈) : (..., 4, 7) with Y π = B q̈ + C q̇ + g, from the entries in the module
+    docstring: b22 = J_2 + M a2² + I3 + I4, b12 = b22 + (m2 l2 + M a2) a1 c2, b11 = J_1 + b22 +
+    (m2 + M) a1² + 2 (m2 l2 + M a2) a1 c2, h = −(m2 l2 + M a2) a1 s2, g3 = M g."""
+    a1, a2, g = _unpack(theta)[0], _unpack(theta)[1], _unpack(theta)[16]
+    c2, s2 = np.cos(q[..., 1]), np.sin(q[..., 1])
+    dq1, dq2 = dq[..., 0], dq[..., 1]
+    dd1, dd2, dd3, dd4 = (ddq[..., i] for i in range(4))
+    zero = 0.0 * dd1
+    # Per unit of each parameter: b11 dd1 + b12 dd2 + ..., and the velocity terms of C q̇
+    # (τ1: h (2 q̇1 q̇2 + q̇2²), τ2: −h q̇1²), h per unit of m2 l2 + M a2 being −a1 s2.
+    v1 = -a1 * s2 * (2 * dq1 * dq2 + dq2**2)
+    v2 = a1 * s2 * dq1**2
+    x1 = 2 * a1 * c2 * dd1 + a1 * c2 * dd2 + v1  # per unit of m2 l2 (and of M a2, times a2)
+    x2 = a1 * c2 * dd1 + v2
+    rows = [
+        [dd1, a1**2 * dd1, x1, dd1 + dd2, (a1**2 + a2**2) * dd1 + a2**2 * dd2 + a2 * x1,
+         dd1 + dd2, dd1 + dd2 + dd4],
+        [zero, zero, x2, dd1 + dd2, a2**2 * (dd1 + dd2) + a2 * x2, dd1 + dd2, dd1 + dd2 + dd4],
+        [zero, zero, zero, zero, dd3 + g + zero, zero, zero],
+        [zero, zero, zero, zero, zero, zero, dd1 + dd2 + dd4],
+    ]  # fmt: skip
+    return np.stack([np.stack(np.broadcast_arrays(*row), axis=-1) for row in rows], axis=-2)
+
+
 @dataclass(frozen=True)
 class ScaraArm(PackedKernelMethods):
     """The closed-form SCARA as a :class:`~robustarm.models.base.Model` (default: the real tree).
@@ -256,6 +300,14 @@ class ScaraArm(PackedKernelMethods):
     joint_names = JOINT_NAMES
     joint_units = JOINT_UNITS
     _kernels: ClassVar[Any] = sys.modules[__name__]  # this module's kernels
+
+    def regressor(self, q: Array, dq: Array, ddq: Array) -> Array:
+        """Y : (..., 4, 7) (see :func:`regressor`)."""
+        return regressor(self.theta, *(np.asarray(x, dtype=float) for x in (q, dq, ddq)))
+
+    def parameter_vector(self) -> Array:
+        """π : (7,) (see :func:`parameter_vector`)."""
+        return parameter_vector(self.theta)
 
     def with_payload(self, mass: float) -> ScaraArm:
         """The same arm carrying a point mass [kg] at the tip, on the axis of joint 4."""

@@ -78,6 +78,14 @@ class TwoLinkParams:
         """The packed parameter vector theta : (16,) in :data:`PARAMETER_NAMES` order."""
         return np.array([getattr(self, name) for name in PARAMETER_NAMES])
 
+PARAMETER_VECTOR_NAMES = (
+    "m_1", "m_1·l_C1", "I_1", "I_m1", "m_2", "m_2·l_C2", "I_2", "I_m2",
+)  # fmt: skip
+"""The names of π's entries (eq. 2.70): augmented link masses, first moments, inertias, rotors."""
+
+DYNAMIC_FIELDS = ("l1", "l2", "m_l1", "m_l2", "I_l1", "I_l2", "m_m2", "I_m1", "I_m2")
+"""The parameters π depends on; the rest (a_i, k_ri, g, m_p; m_m1 acts on nothing) fix Y."""
+
 
 @kernel
 def mass_matrix_into(p: Any, q: Array, out: Array) -> None:

@@ -181,6 +181,13 @@ class PinocchioModel:
 
         return self._map(kernel, (self.n, self.n_parameters), q, dq, ddq)
 
+    @property
+    def parameter_names(self) -> tuple[str, ...]:
+        """One name per column of :meth:`regressor`, e.g. "panda_joint2.mx", "panda_joint2.Ia"."""
+        body = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
+        joints = self.joint_names
+        return tuple(f"{j}.{b}" for j in joints for b in body) + tuple(f"{j}.Ia" for j in joints)
+
     def parameter_vector(self) -> Array:
         """π : (p,) the bodies' inertial parameters (``Inertia.toDynamicParameters``, in the
         joint frames) and the joints' armature, in :meth:`regressor`'s column order."""
