@@ -158,3 +158,49 @@ class Quintic:
         dp = (30 * s**2 - 60 * s**3 + 30 * s**4) / T
         ddp = (60 * s - 180 * s**2 + 120 * s**3) / T**2
         return Reference(q=points[k] + delta * p, dq=delta * dp, ddq=delta * ddp)
+
+
+@dataclass(frozen=True)
+class Fourier:
+    """A finite Fourier series per joint, periodic in 2π/omega (an exciting trajectory)::
+
+        q_i(t) = offset_i + Σ_{l=1..L} sine_il sin(l ω t) + cosine_il cos(l ω t)
+
+    omega : the fundamental ω [rad/s]; offset : (n,); sine, cosine : n rows of L coefficients
+    [rad or m]. ``robustarm excite`` designs them (docs/identification.md).
+    """
+
+    omega: float
+    offset: tuple[float, ...]
+    sine: tuple[tuple[float, ...], ...]
+    cosine: tuple[tuple[float, ...], ...]
+
+    def __post_init__(self) -> None:
+        offset = _vector("offset", self.offset)
+        if not (np.isfinite(self.omega) and self.omega > 0):
+            raise ValueError(f"omega = {self.omega!r}: expected a frequency > 0 [rad/s]")
+        for name in ("sine", "cosine"):
+            table = np.asarray(getattr(self, name), dtype=float)
+            if table.ndim != 2 or table.shape[0] != offset.size or not np.all(np.isfinite(table)):
+                raise ValueError(
+                    f"{name}: expected {offset.size} rows (one per joint) of finite coefficients"
+                )
+            object.__setattr__(self, name, tuple(tuple(r) for r in table.tolist()))
+        if np.shape(self.sine) != np.shape(self.cosine):
+            raise ValueError("sine and cosine: expected the same number of harmonics")
+        object.__setattr__(self, "omega", float(self.omega))
+        object.__setattr__(self, "offset", tuple(offset.tolist()))
+
+    @property
+    def n(self) -> int:
+        return len(self.offset)
+
+    def __call__(self, t: float | Array) -> Reference:
+        a, b = np.asarray(self.sine), np.asarray(self.cosine)  # (n, L)
+        w = self.omega * np.arange(1, a.shape[1] + 1)  # (L,)
+        angle = np.asarray(t, dtype=float)[..., None] * w  # (..., L)
+        s, c = np.sin(angle), np.cos(angle)
+        q = np.asarray(self.offset) + s @ a.T + c @ b.T
+        dq = (c * w) @ a.T - (s * w) @ b.T
+        ddq = -(s * w**2) @ a.T - (c * w**2) @ b.T
+        return Reference(q=q, dq=dq, ddq=ddq)

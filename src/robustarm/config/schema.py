@@ -169,7 +169,20 @@ class HoldConfig:
     position: tuple[float, ...]
 
 
-TrajectoryConfig = RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldConfig
+@dataclass(frozen=True)
+class FourierConfig:
+    """q_i = offset_i + Σ_l sine_il sin(l ω t) + cosine_il cos(l ω t) (``robustarm excite``)."""
+
+    type: Literal["fourier"]
+    omega: float
+    offset: tuple[float, ...]
+    sine: tuple[tuple[float, ...], ...]
+    cosine: tuple[tuple[float, ...], ...]
+
+
+TrajectoryConfig = (
+    RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldConfig | FourierConfig
+)
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,7 @@ class FrictionTerms:
         )
 
     def names(self, n: int) -> tuple[str, ...]:
-        """"Fv_1", ..., "Fs_n", "off_n": kind by kind, joint by joint."""
+        """ "Fv_1", ..., "Fs_n", "off_n": kind by kind, joint by joint."""
         return tuple(f"{kind}_{i + 1}" for kind in self.kinds() for i in range(n))
 
     def sign(self, dq: Array) -> Array:

@@ -14,6 +14,7 @@ from robustarm.config import (
     ConfigError,
     ConstantGainConfig,
     ExperimentConfig,
+    FourierConfig,
     FixedRhoConfig,
     HoldConfig,
     NonlinearKdConfig,
@@ -50,7 +51,7 @@ from robustarm.control.slotine_li import SlotineLi
 from robustarm.models.base import Model
 from robustarm.options import check_options
 from robustarm.plant import Plant
-from robustarm.trajectories import Hold, Quintic, Sinusoid, Trajectory
+from robustarm.trajectories import Fourier, Hold, Quintic, Sinusoid, Trajectory
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,8 @@ def build_trajectory(config: TrajectoryConfig) -> Trajectory:
             return Quintic(config.times, config.points)
         case HoldConfig():
             return Hold(config.position)
+        case FourierConfig():
+            return Fourier(config.omega, config.offset, config.sine, config.cosine)
     raise AssertionError(config)
 
 

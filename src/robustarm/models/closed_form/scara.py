@@ -247,9 +247,7 @@ def parameter_vector(theta: Array) -> Array:
     """π : (..., 7), in which B, C and g above are linear (names :data:`PARAMETER_VECTOR_NAMES`)."""
     _a1, _a2, l1, l2, m1, m2, m3, m4, I1, I2, I3, I4, *_z, _g, m_p, _zp = _unpack(theta)
     return np.stack(
-        np.broadcast_arrays(
-            I1 + m1 * l1**2, m2, m2 * l2, I2 + m2 * l2**2, m3 + m4 + m_p, I3, I4
-        ),
+        np.broadcast_arrays(I1 + m1 * l1**2, m2, m2 * l2, I2 + m2 * l2**2, m3 + m4 + m_p, I3, I4),
         axis=-1,
     )
 

@@ -78,6 +78,7 @@ class TwoLinkParams:
         """The packed parameter vector theta : (16,) in :data:`PARAMETER_NAMES` order."""
         return np.array([getattr(self, name) for name in PARAMETER_NAMES])
 
+
 PARAMETER_VECTOR_NAMES = (
     "m_1", "m_1·l_C1", "I_1", "I_m1", "m_2", "m_2·l_C2", "I_2", "I_m2",
 )  # fmt: skip

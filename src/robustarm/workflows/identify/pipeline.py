@@ -1,0 +1,168 @@
+"""Logged trajectories → base parameters, a physically consistent model, validation.
+
+:func:`identify` is the whole estimation: clean each log, stack the regressor of the start
+model's family (with friction and offset columns), find the base parameters by pivoted QR, fit
+them by OLS and WLS, fit a physically consistent model, and validate all of them and the start
+model on held-out data.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robustarm.config import ConfigError
+from robustarm.models.base import Model
+from robustarm.models.base_parameters import BaseParameters
+from robustarm.models.regressors import (
+    FrictionTerms,
+    ModelRegressor,
+    friction_values,
+    model_regressor,
+)
+from robustarm.types import Array
+from robustarm.workflows.identify.clean import Cleaning, Samples, clean, stack
+from robustarm.workflows.identify.data import Log
+from robustarm.workflows.identify.estimate import Fit, base_by_qr, least_squares
+from robustarm.workflows.identify.physical import Parametrisation, parametrisation, physical_fit
+
+
+@dataclass(frozen=True)
+class IdentifyOptions:
+    """terms : friction and offset columns; cleaning : the filter and grid; holdout : the last
+    fraction of each log held out for validation (when no validation log is given); weighted :
+    WLS (else OLS) for the reported base parameters; physical : also fit a consistent model."""
+
+    terms: FrictionTerms = field(default_factory=FrictionTerms)
+    cleaning: Cleaning = field(default_factory=Cleaning)
+    holdout: float = 0.2
+    weighted: bool = True
+    physical: bool = True
+
+    def __post_init__(self) -> None:
+        if not 0 < self.holdout < 1:
+            raise ConfigError(f"holdout = {self.holdout!r}: expected a fraction in (0, 1)")
+
+
+@dataclass(frozen=True)
+class Residuals:
+    """Per-joint RMS of τ_measured − τ_predicted [N·m], the same relative to the RMS of τ,
+    and the RMS over every joint."""
+
+    rms_residual: Array
+    relative_rms: Array
+    rms_residual_all: float
+
+    @classmethod
+    def of(cls, measured: Array, predicted: Array) -> Residuals:
+        r = measured - predicted
+        rms = np.sqrt(np.mean(r**2, axis=0))
+        scale = np.sqrt(np.mean(measured**2, axis=0))
+        return cls(rms, rms / np.where(scale > 0, scale, 1.0), float(np.sqrt(np.mean(r**2))))
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "rms_residual": self.rms_residual.tolist(),
+            "relative_rms": self.relative_rms.tolist(),
+            "rms_residual_all": self.rms_residual_all,
+        }
+
+
+@dataclass(frozen=True)
+class Identification:
+    """Everything :func:`identify` found.
+
+    names : the standard parameters' names (inertial, then friction/offset); pi_start : their
+    values in the start model; base : the base parameters (K, which columns); fit : WLS (or
+    OLS) on them, ols : OLS; physical : the consistent model (None for a Lagrangian chain),
+    theta, theta_covariance : its parameters and their covariance (observable directions
+    only); validation : Residuals on the held-out data per predictor ("identified": the base
+    parameters' least squares, "physical", "start").
+    """
+
+    start: Model
+    terms: FrictionTerms
+    names: tuple[str, ...]
+    pi_start: Array
+    base: BaseParameters
+    fit: Fit
+    ols: Fit
+    physical: Model | None
+    parametrisation: Parametrisation | None
+    theta: Array | None
+    theta_covariance: Array | None
+    train: Samples
+    test: Samples
+    validation: dict[str, Residuals]
+
+    @property
+    def base_names(self) -> list[str]:
+        return self.base.describe(self.names)
+
+    @property
+    def base_true(self) -> Array:
+        """K π for the start model's π (the base parameters it implies)."""
+        return self.base.base_vector(self.pi_start)
+
+
+def stacked(reg: ModelRegressor, s: Samples, terms: FrictionTerms) -> tuple[Array, Array]:
+    """W : (N n, p) and y : (N n,) of the samples (rows sample-major, joint-minor)."""
+    Y = reg.full(s.q, s.dq, s.ddq, terms)
+    return Y.reshape(-1, Y.shape[-1]), s.tau.reshape(-1)
+
+
+def _samples(logs: list[Log], cleaning: Cleaning) -> list[Samples]:
+    return [clean(log, cleaning) for log in logs]
+
+
+def identify(
+    logs: list[Log],
+    start: Model,
+    options: IdentifyOptions | None = None,
+    *,
+    validate: list[Log] | None = None,
+) -> Identification:
+    """Identify ``start``'s family from ``logs``; validate on ``validate`` or on the last
+    ``options.holdout`` of each log."""
+    options = options or IdentifyOptions()
+    terms = options.terms
+    cleaned = _samples(logs, options.cleaning)
+    if validate:
+        train, test = stack(cleaned), stack(_samples(validate, options.cleaning))
+    else:
+        halves = [s.split(options.holdout) for s in cleaned]
+        train, test = stack([h[0] for h in halves]), stack([h[1] for h in halves])
+    reg = model_regressor(start)
+    names = reg.names + terms.names(start.n)
+    pi_start = np.concatenate([reg.pi, friction_values(start, terms)])
+    if train.t.size * start.n < len(names) or test.t.size == 0:
+        raise ConfigError(
+            f"{train.t.size} samples × {start.n} joints give {train.t.size * start.n} equations "
+            f"for {len(names)} parameters: too few samples to identify (after cleaning)"
+        )
+    W, y = stacked(reg, train, terms)
+    base = base_by_qr(W)
+    Wb = base.reduce(W)
+    fit = least_squares(Wb, y, start.n, weighted=options.weighted)
+    ols = fit if not options.weighted else least_squares(Wb, y, start.n, weighted=False)
+    W_test, _ = stacked(reg, test, terms)
+    n = start.n
+    measured = test.tau_raw
+    validation = {
+        "identified": Residuals.of(measured, (base.reduce(W_test) @ fit.value).reshape(-1, n)),
+        "start": Residuals.of(measured, (W_test @ pi_start).reshape(-1, n)),
+    }
+    param = parametrisation(start, terms) if options.physical else None
+    physical = theta = cov = None
+    if param is not None:
+        weights = np.tile(1.0 / np.maximum(fit.sigma, 1e-12) ** 2, train.t.size)
+        theta, cov = physical_fit(W, y, weights, param)
+        physical = param.model(theta)
+        predicted = (W_test @ param.pi(theta)).reshape(-1, n)
+        validation["physical"] = Residuals.of(measured, predicted)
+    return Identification(
+        start, terms, names, pi_start, base, fit, ols, physical, param, theta, cov, train, test,
+        validation,
+    )  # fmt: skip
