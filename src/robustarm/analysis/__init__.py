@@ -7,6 +7,7 @@ from robustarm.analysis.bounds import (
     christoffel_bound,
     configuration_samples,
     mismatch_bounds,
+    bound_rho,
     robust_rho_design,
     trajectory_bounds,
 )
@@ -20,6 +21,7 @@ __all__ = [
     "christoffel_bound",
     "configuration_samples",
     "mismatch_bounds",
+    "bound_rho",
     "robust_rho_design",
     "theorem1",
     "trajectory_bounds",

@@ -130,6 +130,16 @@ class RobustRhoDesign:
     rho1: float
 
 
+def bound_rho(
+    alpha: float, Q_M: float, B_M: float, Phi: float, K_norm: float
+) -> tuple[float, float]:
+    """ρ = rho0 + rho1 ‖ξ‖ of eq. 3.34: rho0 = (α Q_M + B_M Φ)/(1 − α), rho1 = α ‖K‖/(1 − α);
+    NaN when α ≥ 1 (no bound-based ρ exists)."""
+    if alpha >= 1:
+        return float("nan"), float("nan")
+    return (alpha * Q_M + B_M * Phi) / (1 - alpha), alpha * K_norm / (1 - alpha)
+
+
 def robust_rho_design(
     plant: Model,
     model: Model,
@@ -155,11 +165,7 @@ def robust_rho_design(
     Phi = float(
         np.linalg.norm(bias_forces(model, qs, dqs) - bias_forces(plant, qs, dqs), axis=-1).max()
     )
-    if alpha < 1:
-        rho0 = (alpha * Q_M + B_M * Phi) / (1 - alpha)
-        rho1 = alpha * K_norm / (1 - alpha)
-    else:
-        rho0 = rho1 = float("nan")
+    rho0, rho1 = bound_rho(alpha, Q_M, B_M, Phi, K_norm)
     return RobustRhoDesign(
         B_m, B_M, alpha, (B_M - B_m) / (B_M + B_m), Phi, velocity_range, Q_M, rho0, rho1
     )

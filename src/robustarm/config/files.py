@@ -104,11 +104,15 @@ def load_experiment(path: str | Path, overrides: tuple[str, ...] = ()) -> Experi
         apply_override(table, assignment)
     config = parse_section(ExperimentConfig, table)
     check_experiment(config)
+    # A file named in a file is relative to that file, as an include would be.
     urdf = config.plant.urdf
     if urdf is not None and not Path(urdf).is_absolute():
-        # A URDF named in a file is relative to that file, as an include would be.
         resolved = str((Path(path).parent / urdf).resolve())
         config = dataclasses.replace(config, plant=dataclasses.replace(config.plant, urdf=resolved))
+    file = config.model.file
+    if file is not None and not Path(file).is_absolute():
+        resolved = str((Path(path).parent / file).resolve())
+        config = dataclasses.replace(config, model=dataclasses.replace(config.model, file=resolved))
     return config
 
 

@@ -121,6 +121,9 @@ class ModelConfig:
     robot : another built-in robot as the model (e.g. the SCARA's wrong tree); by default the
     plant's robot, starting from the plant's parameters.
     changes : changes to a rigid-body tree's inertial or geometric parameters (the wrong tree).
+    file : a model from a file (relative to the experiment file): a URDF, the model's tree; or
+    a TOML file whose ``[model]`` table (e.g. the one ``robustarm identify`` writes) this table
+    starts from, its keys here overriding the file's.
     """
 
     params: dict[str, float] = field(default_factory=dict)
@@ -129,6 +132,7 @@ class ModelConfig:
     payload: float | None = None
     robot: str | None = None
     changes: tuple[TreeChangeConfig, ...] = ()
+    file: str | None = None
 
 
 @dataclass(frozen=True)
@@ -180,9 +184,7 @@ class FourierConfig:
     cosine: tuple[tuple[float, ...], ...]
 
 
-TrajectoryConfig = (
-    RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldConfig | FourierConfig
-)
+TrajectoryConfig = RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldConfig | FourierConfig
 
 
 @dataclass(frozen=True)

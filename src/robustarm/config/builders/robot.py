@@ -9,6 +9,7 @@ is set last, through each model's ``with_payload(mass)``.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,7 +19,10 @@ from robustarm.config import (
     ConfigError,
     ExperimentConfig,
     FrictionConfig,
+    ModelConfig,
     TreeChangeConfig,
+    load_table,
+    parse_section,
 )
 from robustarm.models.base import Model
 from robustarm.models.friction import Friction
@@ -162,6 +166,46 @@ def _with_payload(model: Model, mass: float, path: str) -> Model:
     return attach(mass)
 
 
+def _model_file(m: ModelConfig) -> ModelConfig:
+    """[model] with ``file`` read: a URDF stays named by ``file``; a TOML file's [model] table
+    is the start, every key set here (not at its default) overriding it."""
+    if m.file is None or Path(m.file).suffix.lower() == ".urdf":
+        return m
+    path = Path(m.file)
+    table = load_table(path).get("model")
+    where = f"model.file {path}"
+    base: ModelConfig = parse_section(ModelConfig, table, f"{where}: model")
+    nested = base.file
+    if nested is not None:
+        if Path(nested).suffix.lower() != ".urdf":
+            raise ConfigError(f"{where}: model.file = {nested!r}: expected a .urdf file here")
+        nested = str((path.parent / nested).resolve()) if not Path(nested).is_absolute() else nested
+    defaults = ModelConfig()
+    mine = {
+        f.name: getattr(m, f.name)
+        for f in dataclasses.fields(m)
+        if f.name != "file" and getattr(m, f.name) != getattr(defaults, f.name)
+    }
+    return dataclasses.replace(base, file=nested, **mine)
+
+
+def _model_urdf(urdf: str, plant: Model) -> Model:
+    """The controller's model from a URDF, in the plant's gravity (a URDF has none) and with
+    the plant's tip frame where it has it."""
+    from robustarm.models.tree.build import from_urdf
+
+    tree = getattr(plant, "tree", None)
+    gravity = tuple(np.asarray(tree.gravity.linear)) if tree is not None else (0.0, 0.0, -9.81)
+    try:
+        model = from_urdf(urdf, gravity=gravity)
+    except ValueError as exc:
+        raise ConfigError(f"model.file: {exc}") from None
+    tip = getattr(plant, "tip_frame", "")
+    if tip and model.tree.existFrame(tip):
+        model = dataclasses.replace(model, tip_frame=tip)
+    return model
+
+
 def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
     """The plant's true model and the controller's (possibly wrong) model."""
     plant, model, _ = build_model_set(config)
@@ -171,13 +215,15 @@ def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
 def build_model_set(config: ExperimentConfig) -> tuple[Model, Model, Model | None]:
     """The plant's model, the controller's model, and the plant's model after
     ``[plant.payload_change]`` (None without one): the same arm with the new payload."""
-    p, m = config.plant, config.model
+    p, m = config.plant, _model_file(config.model)
     if p.chain is not None:
         plant = _chain(p.chain)
     else:
         plant = _load(p.robot, p.urdf, p.locked_joints, p.tip_frame, "plant")
     plant = _with_params(plant, p.params, "plant.params", p.robot)
-    if m.robot is None or m.robot == p.robot:
+    if m.file is not None:
+        model = _model_urdf(m.file, plant)
+    elif m.robot is None or m.robot == p.robot:
         model = plant  # the plant's parameters, then the model's differences
     else:
         model = _load(m.robot, None, (), "", "model")

@@ -100,12 +100,13 @@ def _variant_table(file: CampaignFile, variant: Variant) -> dict[str, Any]:
 
 
 def _absolute_urdf(table: dict[str, Any], folder: Path) -> None:
-    """A relative plant.urdf made absolute against the file that named it (as
+    """A relative plant.urdf or model.file made absolute against the file that named it (as
     :func:`robustarm.config.load_experiment` does), so workers elsewhere find it."""
-    plant = table.get("plant")
-    urdf = plant.get("urdf") if isinstance(plant, dict) else None
-    if isinstance(urdf, str) and not Path(urdf).is_absolute():
-        plant["urdf"] = str((folder / urdf).resolve())  # type: ignore[index]
+    for section, key in (("plant", "urdf"), ("model", "file")):
+        node = table.get(section)
+        value = node.get(key) if isinstance(node, dict) else None
+        if isinstance(value, str) and not Path(value).is_absolute():
+            node[key] = str((folder / value).resolve())  # type: ignore[index]
 
 
 def expand(file: CampaignFile, *, source: str = "") -> Campaign:

@@ -160,7 +160,13 @@ def clean(log: Log, options: Cleaning) -> Samples:
         dq = derivative(q, dt)
         source = "d/dt of the filtered q"
     ddq = derivative(dq, dt)
-    trim = options.trim if options.trim is not None else 5.0 / options.cutoff if options.cutoff else 0.0
+    trim = (
+        options.trim
+        if options.trim is not None
+        else 5.0 / options.cutoff
+        if options.cutoff
+        else 0.0
+    )
     m = max(2, int(np.ceil(trim / dt)))
     keep = slice(m, len(t) - m, options.decimate)
     if len(t) <= 2 * m:

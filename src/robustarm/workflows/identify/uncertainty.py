@@ -1,0 +1,124 @@
+"""How wrong the identified model may still be: the bounds of §3.2 over the identified
+parameters' confidence region, and the bound-based ρ they imply.
+
+The plants the data cannot rule out are the base-parameter vectors inside the 95 % confidence
+ellipsoid of the least-squares fit, (π_b − π̂_b)ᵀ Σ⁻¹ (π_b − π̂_b) ≤ χ²_r(0.95). Every plant's
+B(q) and n(q, q̇) come from the base regressor alone (B(q) e_j = Y_b(q, 0, e_j) π_b −
+Y_b(q, 0, 0) π_b, n = Y_b(q, q̇, 0) π_b), so the same code serves every model family. Over the
+states the data visited (the workspace it covered) and over plants on the ellipsoid's boundary:
+
+* α = sup ‖I − B⁻¹ B̂‖ (eq. 3.29–3.30), B̂ the identified model's;
+* Φ = sup ‖ñ‖ = sup ‖n̂ − n‖ (eq. 3.31), plus the validation residual's RMS norm (what no
+  parameter explains: unmodelled effects and the sensors' noise) as Φ_residual;
+* B_m, B_M bound ‖B⁻¹‖ (eq. 3.32); ρ = rho0 + rho1 ‖ξ‖ of eq. 3.34 with Q_M = sup ‖q̈‖ of
+  the data.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.stats import chi2
+
+from robustarm.analysis import bound_rho
+from robustarm.models.regressors import model_regressor
+from robustarm.types import Array
+from robustarm.workflows.identify.clean import stack
+from robustarm.workflows.identify.pipeline import Identification
+
+CONFIDENCE = 0.95
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """The bounds of §3.2 for the identified model (see the module docstring)."""
+
+    alpha: float
+    Phi: float
+    Phi_residual: float
+    B_m: float
+    B_M: float
+    Q_M: float
+    K_norm: float
+    rho0: float
+    rho1: float
+    plants: int
+    states: int
+    confidence: float = CONFIDENCE
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: float(v) for k, v in asdict(self).items()}
+
+    def describe(self) -> list[str]:
+        lines = [
+            f"bounds of §3.2 over the data's workspace ({self.states} states) and the "
+            f"{self.confidence:.0%} confidence region ({self.plants} plants on its boundary):",
+            f"  α = {self.alpha:.4g} (eq. 3.29–3.30), Φ = {self.Phi:.4g} N·m from the parameters "
+            f"+ {self.Phi_residual:.4g} N·m validation residual (eq. 3.31)",
+            f"  B_m = {self.B_m:.4g}, B_M = {self.B_M:.4g} 1/(kg·m²) (eq. 3.32), "
+            f"Q_M = sup‖q̈‖ = {self.Q_M:.4g} rad/s²",
+        ]
+        if np.isnan(self.rho0):
+            lines.append("  the bound-based ρ does not exist: α ≥ 1 (eq. 3.30 fails)")
+        else:
+            lines.append(
+                f"  designed ρ = {self.rho0:.4g} + {self.rho1:.4g}·‖ξ‖ rad/s² (eq. 3.34, "
+                f"‖K‖ = {self.K_norm:.4g})"
+            )
+        return lines
+
+
+def _pick(count: int, size: int) -> Array:
+    return np.unique(np.linspace(0, size - 1, min(count, size)).round().astype(int))
+
+
+def uncertainty(
+    ident: Identification,
+    *,
+    K_norm: float = 0.0,
+    states: int = 200,
+    plants: int = 200,
+    seed: int = 0,
+) -> Uncertainty:
+    """The bounds for ``ident``'s model (the physical one where there is one)."""
+    data = stack([ident.train, ident.test])
+    index = _pick(states, data.t.size)
+    q, dq = data.q[index], data.dq[index]
+    n, base, terms = ident.start.n, ident.base, ident.terms
+    reg = model_regressor(ident.start)
+
+    def Yb(dq_: Array, ddq_: Array) -> Array:
+        return base.reduce(reg.full(q, dq_, ddq_, terms))  # (S, n, r)
+
+    zero = np.zeros_like(q)
+    g_cols = Yb(zero, zero)
+    B_cols = np.stack(
+        [Yb(zero, np.broadcast_to(np.eye(n)[j], q.shape)) - g_cols for j in range(n)], axis=1
+    )  # (S, j, i, r)
+    n_cols = Yb(dq, zero)
+    pi_model = (
+        base.base_vector(ident.parametrisation.pi(ident.theta))
+        if ident.parametrisation is not None and ident.theta is not None
+        else ident.fit.value
+    )
+    # Plants on the boundary of the confidence ellipsoid, and its centre.
+    r = base.rank
+    L = np.linalg.cholesky(ident.fit.covariance + 1e-300 * np.eye(r))
+    z = np.random.default_rng(seed).standard_normal((plants, r))
+    z *= np.sqrt(chi2.ppf(CONFIDENCE, r)) / np.linalg.norm(z, axis=1, keepdims=True)
+    pis = np.vstack([ident.fit.value, ident.fit.value + z @ L.T])  # (P, r)
+    B_hat = np.einsum("sjir,r->sij", B_cols, pi_model)
+    B = np.einsum("sjir,pr->psij", B_cols, pis)  # (P, S, n, n)
+    eig = np.linalg.eigvalsh(B)
+    B_m, B_M = float(1 / eig[..., -1].max()), float(1 / eig[..., 0].min())
+    residual = np.eye(n) - np.linalg.solve(B, np.broadcast_to(B_hat, B.shape))
+    alpha = float(np.linalg.norm(residual, ord=2, axis=(-2, -1)).max())
+    n_tilde = np.einsum("sir,pr->psi", n_cols, pi_model - pis)
+    Phi = float(np.linalg.norm(n_tilde, axis=-1).max())
+    Phi_residual = float(np.linalg.norm(ident.validation["identified"].rms_residual))
+    Q_M = float(np.linalg.norm(data.ddq, axis=-1).max())
+    rho0, rho1 = bound_rho(alpha, Q_M, B_M, Phi + Phi_residual, K_norm)
+    return Uncertainty(
+        alpha, Phi, Phi_residual, B_m, B_M, Q_M, K_norm, rho0, rho1, plants, len(index)
+    )
