@@ -8,6 +8,7 @@ command                            module
 ``robots``
 ``campaign`` (and ``summary``)     :mod:`robustarm.cli.campaign`
 ``animate``, ``report``            :mod:`robustarm.cli.view`
+``identify``, ``excite``           :mod:`robustarm.cli.identify`
 ``bench``                          :mod:`robustarm.cli.bench`
 =================================  ==============================================
 
@@ -25,7 +26,7 @@ import sys
 from collections.abc import Sequence
 
 from robustarm import __version__
-from robustarm.cli import bench, campaign, experiment, study, view
+from robustarm.cli import bench, campaign, experiment, identify, study, view
 from robustarm.config import ConfigError
 
 EXIT_BAD_INPUT = 2
@@ -34,6 +35,7 @@ REGISTRATIONS = (
     study.register,
     campaign.register,
     view.register,
+    identify.register,
     bench.add_bench_command,
 )
 

@@ -110,7 +110,9 @@ def model_regressor(model: Model) -> ModelRegressor:
 
         names: tuple[str, ...] = PARAMETER_VECTOR_NAMES
     elif isinstance(model, ScaraArm):
-        from robustarm.models.closed_form.scara import PARAMETER_VECTOR_NAMES as names
+        from robustarm.models.closed_form import scara
+
+        names = scara.PARAMETER_VECTOR_NAMES
     elif isinstance(model, LagrangianChain):
         from robustarm.models.lagrange.regressor import parameter_names
 

@@ -19,7 +19,9 @@ def _models() -> dict[str, object]:
     return {
         "two_link": TwoLinkArm(motors, Friction((3.0, 2.0), (1.0, 0.5))),
         "scara": ScaraArm(joint_friction=Friction((0.1, 0.2, 0.3, 0.4), (0.5, 0.6, 0.7, 0.8))),
-        "lagrange_two_link": LagrangianChain.two_link(motors, joint_friction=Friction((1, 2), (3, 4))),
+        "lagrange_two_link": LagrangianChain.two_link(
+            motors, joint_friction=Friction((1, 2), (3, 4))
+        ),
         "lagrange_scara": LagrangianChain.scara(),
         "panda": load_robot("panda"),
         "scara_pinocchio": load_robot("scara_pinocchio"),

@@ -45,12 +45,12 @@ def _origin(placement: Any) -> str:
 
 
 def _inertial(inertia: Any) -> str:
-    I = np.asarray(inertia.inertia)  # about the centre of mass, in the joint frame's axes
+    J = np.asarray(inertia.inertia)  # about the centre of mass, in the joint frame's axes
     return (
         f'<inertial><origin xyz="{_numbers(inertia.lever)}" rpy="0 0 0"/>'
         f'<mass value="{float(inertia.mass):.17g}"/>'
-        f'<inertia ixx="{I[0, 0]:.17g}" ixy="{I[0, 1]:.17g}" ixz="{I[0, 2]:.17g}" '
-        f'iyy="{I[1, 1]:.17g}" iyz="{I[1, 2]:.17g}" izz="{I[2, 2]:.17g}"/></inertial>'
+        f'<inertia ixx="{J[0, 0]:.17g}" ixy="{J[0, 1]:.17g}" ixz="{J[0, 2]:.17g}" '
+        f'iyy="{J[1, 1]:.17g}" iyz="{J[1, 2]:.17g}" izz="{J[2, 2]:.17g}"/></inertial>'
     )
 
 

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 from scipy.signal import butter, sosfiltfilt
 
 from robustarm.config import ConfigError
@@ -25,10 +26,13 @@ class Cleaning:
 
     cutoff : the low-pass cutoff [Hz] (Butterworth of ``order``, run forwards and backwards by
     ``sosfiltfilt``: zero phase, so q, q̇, q̈ and τ stay aligned); 0 switches the filter off
-    (noise-free data: the filter's smoothing of a Coulomb step would be the only error); dt : the grid step [s]
-    (default: the median time step); decimate : keep every k-th sample after filtering (the
-    filter is the anti-alias); trim : time dropped at each end [s] where the filter's start-up
-    transient lives (default 5 / cutoff; 0 without the filter).
+    (noise-free data: the filter's smoothing of a Coulomb step would be the only error); dt :
+    the grid step [s] (default: the median time step); decimate : keep every k-th sample
+    after filtering (the filter is the anti-alias); trim : time dropped at each end [s] where
+    the filter's start-up transient lives (default 5 / cutoff; 0 without the filter); torque_shift : the logged
+    torque stamped t acted at t + torque_shift [s] (half the control period for torques held
+    over each period, as a simulation's are: the held staircase is the smooth torque delayed
+    by half a period; or a torque sensor's known lag, negative).
     """
 
     cutoff: float = 10.0
@@ -36,6 +40,7 @@ class Cleaning:
     dt: float | None = None
     decimate: int = 1
     trim: float | None = None
+    torque_shift: float = 0.0
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.cutoff) and self.cutoff >= 0):
@@ -66,10 +71,19 @@ class Samples:
 
     def split(self, fraction: float) -> tuple[Samples, Samples]:
         """(first 1 − fraction, last fraction) of the samples, in time order."""
-        k = int(round(len(self.t) * (1 - fraction)))
+        k = round(len(self.t) * (1 - fraction))
         return self.take(slice(0, k)), self.take(slice(k, None))
 
-    def take(self, index: slice | Array) -> Samples:
+    def near_reversal(self, margin: int) -> np.ndarray:
+        """(N,) True where some joint's q̇ changes sign within ``margin`` samples (where the
+        Coulomb term sgn(q̇) of a sampled log is ambiguous: the sign flips inside a tick)."""
+        flips = np.any(np.diff(np.sign(self.dq), axis=0) != 0, axis=1)
+        mark = np.zeros(len(self.t), dtype=bool)
+        for k in np.flatnonzero(flips):
+            mark[max(k - margin + 1, 0) : k + margin + 1] = True
+        return mark
+
+    def take(self, index: slice | np.ndarray) -> Samples:
         return Samples(
             self.t[index], self.q[index], self.dq[index], self.ddq[index], self.tau[index],
             self.tau_raw[index], self.dropped_repeats, self.notes,
@@ -81,12 +95,12 @@ def stack(parts: list[Samples]) -> Samples:
     first = parts[0]
     if len(parts) == 1:
         return first
-    cat = [
+    t, q, dq, ddq, tau, raw = (
         np.concatenate([getattr(p, k) for p in parts])
         for k in ("t", "q", "dq", "ddq", "tau", "tau_raw")
-    ]
+    )
     notes = tuple(note for p in parts for note in p.notes)
-    return Samples(*cat, sum(p.dropped_repeats for p in parts), notes)  # type: ignore[arg-type]
+    return Samples(t, q, dq, ddq, tau, raw, sum(p.dropped_repeats for p in parts), notes)
 
 
 def derivative(x: Array, dt: float) -> Array:
@@ -137,7 +151,14 @@ def clean(log: Log, options: Cleaning) -> Samples:
     steps = np.diff(t)
     dt = options.dt or float(np.median(steps))
     irregular = np.abs(steps - dt).max() > 1e-3 * dt
-    signals = [log.q, log.tau] + ([log.dq] if log.dq is not None else [])
+    tau = log.tau
+    if options.torque_shift:
+        # Cubic, not linear: a half-period shift of a held staircase is then exact to O(h⁴).
+        tau = CubicSpline(t + options.torque_shift, tau, axis=0, extrapolate=True)(t)
+        notes.append(
+            f"{log.source}: torque taken as acting {options.torque_shift:g} s after its stamp"
+        )
+    signals = [log.q, tau] + ([log.dq] if log.dq is not None else [])
     if irregular:
         grid = t[0] + dt * np.arange(int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1)
         signals = [

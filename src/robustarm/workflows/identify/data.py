@@ -86,7 +86,8 @@ def _checked(arrays: dict[str, Array], n: int, source: str) -> Log:
     if back.size:
         k = back[0] + 1
         raise ConfigError(
-            f"{source}: time goes backwards at row {k + 1} (t = {t[k]:.6g} s after {t[k - 1]:.6g} s)"
+            f"{source}: time goes backwards at row {k + 1} "
+            f"(t = {t[k]:.6g} s after {t[k - 1]:.6g} s)"
         )
     if t.size < 2:
         raise ConfigError(f"{source}: {t.size} samples; expected a trajectory")
@@ -110,7 +111,7 @@ def _read_csv(path: Path) -> dict[str, Array]:
 
 
 def _read_parquet(path: Path) -> dict[str, Array]:
-    import pyarrow.parquet as pq
+    import pyarrow.parquet as pq  # type: ignore[import-untyped]
 
     try:
         table = pq.read_table(path)

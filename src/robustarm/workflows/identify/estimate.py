@@ -68,9 +68,18 @@ class Fit:
 
 
 def condition_number(Wb: Array) -> float:
-    """cond(W_b) with its columns scaled to unit norm: independent of the parameters' units."""
+    """cond(W_b) with its columns scaled to unit norm: independent of the parameters' units.
+
+    From the eigenvalues of the small Gram matrix AᵀA (cond = √(λ_max/λ_min)), which the
+    excitation design evaluates thousands of times; where that exceeds 10⁶ (the Gram's
+    rounding then shows), by the SVD of A itself.
+    """
     norms = np.linalg.norm(Wb, axis=0)
-    return float(np.linalg.cond(Wb / np.where(norms > 0, norms, 1.0)))
+    A = Wb / np.where(norms > 0, norms, 1.0)
+    eig = np.linalg.eigvalsh(A.T @ A)
+    if eig[0] > 0 and eig[-1] / eig[0] < 1e12:
+        return float(np.sqrt(eig[-1] / eig[0]))
+    return float(np.linalg.cond(A))
 
 
 def _solve(Wb: Array, y: Array, weights: Array) -> tuple[Array, Array, Array]:

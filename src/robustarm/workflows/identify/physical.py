@@ -88,7 +88,7 @@ def _friction_part(
     n, kinds = model.n, terms.kinds()
     friction = getattr(model, "joint_friction", Friction())
     phi0 = terms.values(friction.viscous, friction.coulomb, n)
-    lower = np.concatenate([np.full(n, -np.inf if k == "off" else 0.0) for k in kinds] or [[]])
+    lower = np.array([-np.inf if k == "off" else 0.0 for k in kinds for _ in range(n)])
 
     def put(m: Any, phi: Array) -> Any:
         groups = {k: tuple(np.clip(phi[i * n : (i + 1) * n], 0, None)) for i, k in enumerate(kinds)}

@@ -33,13 +33,16 @@ from robustarm.workflows.identify.physical import Parametrisation, parametrisati
 class IdentifyOptions:
     """terms : friction and offset columns; cleaning : the filter and grid; holdout : the last
     fraction of each log held out for validation (when no validation log is given); weighted :
-    WLS (else OLS) for the reported base parameters; physical : also fit a consistent model."""
+    WLS (else OLS) for the reported base parameters; physical : also fit a consistent model;
+    reversal_margin : with Coulomb columns, samples within this many of a velocity reversal are
+    left out of the estimate (sgn(q̇) is ambiguous there; 0 keeps them)."""
 
     terms: FrictionTerms = field(default_factory=FrictionTerms)
     cleaning: Cleaning = field(default_factory=Cleaning)
     holdout: float = 0.2
     weighted: bool = True
     physical: bool = True
+    reversal_margin: int = 3
 
     def __post_init__(self) -> None:
         if not 0 < self.holdout < 1:
@@ -134,6 +137,8 @@ def identify(
     else:
         halves = [s.split(options.holdout) for s in cleaned]
         train, test = stack([h[0] for h in halves]), stack([h[1] for h in halves])
+    if terms.coulomb and options.reversal_margin > 0:
+        train = train.take(np.logical_not(train.near_reversal(options.reversal_margin)))
     reg = model_regressor(start)
     names = reg.names + terms.names(start.n)
     pi_start = np.concatenate([reg.pi, friction_values(start, terms)])
