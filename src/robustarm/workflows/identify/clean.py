@@ -29,10 +29,10 @@ class Cleaning:
     (noise-free data: the filter's smoothing of a Coulomb step would be the only error); dt :
     the grid step [s] (default: the median time step); decimate : keep every k-th sample
     after filtering (the filter is the anti-alias); trim : time dropped at each end [s] where
-    the filter's start-up transient lives (default 5 / cutoff; 0 without the filter); torque_shift : the logged
-    torque stamped t acted at t + torque_shift [s] (half the control period for torques held
-    over each period, as a simulation's are: the held staircase is the smooth torque delayed
-    by half a period; or a torque sensor's known lag, negative).
+    the filter's start-up transient lives (default 5 / cutoff; 0 without the filter);
+    torque_shift : the logged torque stamped t acted at t + torque_shift [s] (half the control
+    period for torques held over each period, as a simulation's are: the held staircase is the
+    smooth torque delayed by half a period; or a torque sensor's known lag, negative).
     """
 
     cutoff: float = 10.0

@@ -29,7 +29,10 @@ def base_by_qr(W: Array, tol: float = RANK_TOLERANCE) -> BaseParameters:
     norms = np.linalg.norm(W, axis=0)
     live = norms > 1e-12 * max(float(norms.max()), 1e-300)
     Wn = np.where(live, W / np.where(live, norms, 1.0), 0.0)
-    _Q, R, perm = qr(Wn, mode="economic", pivoting=True)
+    # A blocked (BLAS-3) QR of the tall W first, then the pivoted QR of its p × p triangle:
+    # W P = Q₀ R₀ P = (Q₀ Q₁) R₁, the same rank-revealing factorisation at a fraction of the cost.
+    (R0,) = qr(Wn, mode="r")
+    _Q, R, perm = qr(R0[: min(R0.shape), :], pivoting=True)
     diag = np.abs(np.diag(R))
     r = int(np.sum(diag > tol * diag[0]))
     independent, dependent = perm[:r], perm[r:]
@@ -83,11 +86,21 @@ def condition_number(Wb: Array) -> float:
 
 
 def _solve(Wb: Array, y: Array, weights: Array) -> tuple[Array, Array, Array]:
-    """π̂ minimising Σ w (y − W π)², its covariance (Wᵀ diag(w) W)⁻¹, the residual."""
-    sw = np.sqrt(weights)
-    A = Wb * sw[:, None]
-    value, *_ = np.linalg.lstsq(A, y * sw, rcond=None)
-    covariance = np.linalg.pinv(A.T @ A)
+    """π̂ minimising Σ w (y − W π)², its covariance (Wᵀ diag(w) W)⁻¹, the residual.
+
+    By the normal equations of the column-scaled W_b: its columns are independent (base_by_qr
+    chose them) and its condition number small, so squaring it costs no accuracy that
+    matters, and one pass over the N n rows replaces an SVD of them.
+    """
+    A = Wb * np.sqrt(weights)[:, None]
+    norms = np.linalg.norm(A, axis=0)
+    norms = np.where(norms > 0, norms, 1.0)
+    An = A / norms
+    G = An.T @ An
+    rhs = An.T @ (y * np.sqrt(weights))
+    Ginv = np.linalg.pinv(G, hermitian=True)
+    value = (Ginv @ rhs) / norms
+    covariance = Ginv / np.outer(norms, norms)
     return value, covariance, y - Wb @ value
 
 

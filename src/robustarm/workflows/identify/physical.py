@@ -78,6 +78,8 @@ class Parametrisation:
     upper: Array
     pi: Callable[[Array], Array]
     model: Callable[[Array], Model]
+    jacobian: Callable[[Array], Array]
+    """dπ/dθ : (p, len(θ))."""
 
 
 def _friction_part(
@@ -115,9 +117,20 @@ def closed_form_parametrisation(
     def pi(theta: Array) -> Array:
         return np.concatenate([inertial(theta).parameter_vector(), theta[k:]])
 
+    def jacobian(theta: Array) -> Array:
+        # A handful of parameters: central differences, each step relative to its value.
+        steps = 1e-6 * np.maximum(np.abs(theta), 1e-3)
+        cols = []
+        for i, h in enumerate(steps):
+            e = np.zeros_like(theta)
+            e[i] = h
+            lo = np.maximum(theta - e, np.concatenate([np.zeros(k), phi_lower]))
+            cols.append((pi(theta + e) - pi(lo)) / (theta[i] + h - lo[i]))
+        return np.column_stack(cols)
+
     return Parametrisation(
         theta0, np.concatenate([np.zeros(k), phi_lower]), np.full(theta0.size, np.inf), pi,
-        lambda theta: put(inertial(theta), theta[k:]),
+        lambda theta: put(inertial(theta), theta[k:]), jacobian,
     )  # fmt: skip
 
 
@@ -146,8 +159,26 @@ def tree_parametrisation(model: Any, terms: FrictionTerms) -> Parametrisation:
         tree.armature = np.clip(values[nb : nb + n], 0, None)
         return put(type(model)(tree, model.joint_friction, model.tip_frame), theta[nb + n :])
 
+    def jacobian(theta: Array) -> Array:
+        # Block-diagonal: each body's 10 parameters depend on its 10 log-Cholesky entries
+        # (dJ = dL Lᵀ + L dLᵀ, π_body linear in J); armatures and φ are themselves.
+        D = np.eye(len(pi(theta)), theta.size)
+        for j in range(n):
+            t = theta[10 * j : 10 * j + 10]
+            L = np.diag(np.exp(t[:4]))
+            L[_LOWER] = t[4:]
+            for a in range(10):
+                dL = np.zeros((4, 4))
+                if a < 4:
+                    dL[a, a] = np.exp(t[a])
+                else:
+                    dL[_LOWER[0][a - 4], _LOWER[1][a - 4]] = 1.0
+                dJ = dL @ L.T + L @ dL.T
+                D[10 * j : 10 * j + 10, 10 * j + a] = body_parameters(dJ)
+        return D
+
     lower = np.concatenate([np.full(nb, -np.inf), np.zeros(n), phi_lower])
-    return Parametrisation(theta0, lower, np.full(theta0.size, np.inf), pi, build)
+    return Parametrisation(theta0, lower, np.full(theta0.size, np.inf), pi, build, jacobian)
 
 
 def parametrisation(model: Model, terms: FrictionTerms) -> Parametrisation | None:
@@ -174,21 +205,26 @@ def physical_fit(
     along those directions, scaled per column so that it weighs the same in any units.
     """
     sw = np.sqrt(weights)
-    # ‖A π − b‖² = ‖R π − Qᵀ b‖² + const: fit on the p × p triangle, not the N n rows.
-    Q, R = np.linalg.qr(W * sw[:, None])
-    c = Q.T @ (y * sw)
+    # ‖A π − b‖² = ‖R π − c‖² + const with [R c] the triangle of the QR of [A b]: the fit runs
+    # on p rows, not N n.
+    p = W.shape[1]
+    Rc = np.linalg.qr(np.column_stack([W * sw[:, None], y * sw]), mode="r")
+    R, c = Rc[:p, :p], Rc[:p, p]
     pi0 = param.pi(param.theta0)
     lam = prior * np.linalg.norm(R, axis=0)
-    p = R.shape[1]
+    M = np.vstack([R, np.diag(lam)])
 
     def residual(theta: Array) -> Array:
         value = param.pi(theta)
         return np.concatenate([R @ value - c, lam * (value - pi0)])
 
+    def jacobian(theta: Array) -> Array:
+        return M @ param.jacobian(theta)
+
     theta0 = np.clip(param.theta0, param.lower, param.upper)
     result = least_squares(
-        residual, theta0, bounds=(param.lower, param.upper), method="trf", ftol=1e-12, xtol=1e-12,
-        gtol=1e-12, max_nfev=100 * theta0.size,
+        residual, theta0, jac=jacobian, bounds=(param.lower, param.upper), method="trf",
+        ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=500,
     )  # fmt: skip
     J = np.asarray(result.jac)[:p]
     covariance = np.linalg.pinv(J.T @ J, rcond=1e-10, hermitian=True)

@@ -1,6 +1,7 @@
 """Simulated logs for testing identification: an arm tracking a trajectory, then the faults of a
 real robot's log put in (the ones measured on a 7-joint arm's log, issue #14).
 
+:func:`sampled_log` evaluates the inverse dynamics along the trajectory (exact data);
 :func:`tracking_log` runs the closed loop (computed torque on the plant's own model, so the
 arm follows the exciting trajectory closely) and logs the true q, q̇ and the applied τ;
 :func:`realistic` turns a clean log into one that looks real: records that repeat the previous
@@ -36,6 +37,17 @@ def tracking_log(plant: Model, trajectory: Trajectory, t_final: float, *, dt: fl
     if result.diverged:
         raise RuntimeError(result.message)
     return Log(result.t, result.q, result.dq, result.tau, "simulated")
+
+
+def sampled_log(plant: Model, trajectory: Trajectory, t_final: float, *, dt: float = 1e-3) -> Log:
+    """The plant following ``trajectory`` exactly: τ = B q̈ + n(q, q̇) at every tick (an ideal
+    torque sensor on a perfectly tracked trajectory; no simulation needed)."""
+    from robustarm.models.base import inverse_dynamics
+
+    t = np.arange(round(t_final / dt) + 1) * dt
+    ref = trajectory(t)
+    tau = inverse_dynamics(plant, ref.q, ref.dq, ref.ddq)
+    return Log(t, np.asarray(ref.q), np.asarray(ref.dq), np.asarray(tau), "sampled")
 
 
 @dataclass(frozen=True)
