@@ -53,15 +53,16 @@ class Cleaning:
 
 @dataclass(frozen=True)
 class Samples:
-    """Cleaned samples: t (N,); q, dq, ddq, tau (N, n) filtered; tau_raw (N, n) the measured
-    torque on the grid, unfiltered (what a prediction is validated against)."""
+    """Cleaned samples: t (N,); q, dq, ddq (N, n) filtered; tau (N, n) the measured torque on
+    the grid, not filtered: its noise sits in the least-squares target only, where the fit
+    averages it out, while a low-pass on τ alone would smear the Coulomb steps the regressor
+    keeps sharp (a bias, measured: 1.55 against 1.0 N·m of noise on the two-link)."""
 
     t: Array
     q: Array
     dq: Array
     ddq: Array
     tau: Array
-    tau_raw: Array
     dropped_repeats: int
     notes: tuple[str, ...]
 
@@ -86,7 +87,7 @@ class Samples:
     def take(self, index: slice | np.ndarray) -> Samples:
         return Samples(
             self.t[index], self.q[index], self.dq[index], self.ddq[index], self.tau[index],
-            self.tau_raw[index], self.dropped_repeats, self.notes,
+            self.dropped_repeats, self.notes,
         )  # fmt: skip
 
 
@@ -95,12 +96,11 @@ def stack(parts: list[Samples]) -> Samples:
     first = parts[0]
     if len(parts) == 1:
         return first
-    t, q, dq, ddq, tau, raw = (
-        np.concatenate([getattr(p, k) for p in parts])
-        for k in ("t", "q", "dq", "ddq", "tau", "tau_raw")
+    t, q, dq, ddq, tau = (
+        np.concatenate([getattr(p, k) for p in parts]) for k in ("t", "q", "dq", "ddq", "tau")
     )
     notes = tuple(note for p in parts for note in p.notes)
-    return Samples(t, q, dq, ddq, tau, raw, sum(p.dropped_repeats for p in parts), notes)
+    return Samples(t, q, dq, ddq, tau, sum(p.dropped_repeats for p in parts), notes)
 
 
 def derivative(x: Array, dt: float) -> Array:
@@ -172,8 +172,7 @@ def clean(log: Log, options: Cleaning) -> Samples:
         )
         t = grid
     low_pass = _low_pass(options, dt, len(t), log.source)
-    q_raw, tau_raw = signals[0], signals[1]
-    q, tau = low_pass(q_raw), low_pass(tau_raw)
+    q, tau = low_pass(signals[0]), signals[1]
     if len(signals) == 3:
         dq = low_pass(signals[2])
         source = "the measured q̇" + (" (filtered)" if options.cutoff else "")
@@ -202,8 +201,7 @@ def clean(log: Log, options: Cleaning) -> Samples:
     )
     notes.append(
         f"{log.source}: {filtered}; q̇ = {source}, q̈ = d/dt of q̇ (4th-order central "
-        f"differences); {trim:g} s trimmed at each end; every {options.decimate} sample kept"
+        f"differences); τ not filtered; {trim:g} s trimmed at each end; every "
+        f"{options.decimate} sample kept"
     )
-    return Samples(
-        t[keep], q[keep], dq[keep], ddq[keep], tau[keep], tau_raw[keep], dropped, tuple(notes)
-    )
+    return Samples(t[keep], q[keep], dq[keep], ddq[keep], tau[keep], dropped, tuple(notes))

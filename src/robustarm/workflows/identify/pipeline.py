@@ -154,7 +154,7 @@ def identify(
     ols = fit if not options.weighted else least_squares(Wb, y, start.n, weighted=False)
     W_test, _ = stacked(reg, test, terms)
     n = start.n
-    measured = test.tau_raw
+    measured = test.tau
     validation = {
         "identified": Residuals.of(measured, (base.reduce(W_test) @ fit.value).reshape(-1, n)),
         "start": Residuals.of(measured, (W_test @ pi_start).reshape(-1, n)),

@@ -181,9 +181,7 @@ def write_outputs(
     test = ident.test
     reg_predictions = _predictions(ident)
     units = tuple(getattr(ident.start, "joint_units", ("rad",) * ident.start.n))
-    save_validation_plot(
-        folder / "torque_validation.png", test.t, test.tau_raw, reg_predictions, units
-    )
+    save_validation_plot(folder / "torque_validation.png", test.t, test.tau, reg_predictions, units)
     result = {
         "robot": robot,
         "samples_used": int(ident.train.t.size),
