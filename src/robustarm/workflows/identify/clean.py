@@ -191,7 +191,7 @@ def clean(log: Log, options: Cleaning) -> Samples:
     keep = slice(m, len(t) - m, options.decimate)
     if len(t) <= 2 * m:
         raise ConfigError(
-            f"{log.source}: {len(t)} samples, fewer than the {2 * m} the filter's margins take"
+            f"{log.source}: {len(t)} samples: the {2 * m} of the filter's margins leave none"
         )
     filtered = (
         f"low-pass Butterworth order {options.order}, cutoff {options.cutoff:g} Hz, zero phase "

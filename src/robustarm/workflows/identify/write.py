@@ -197,8 +197,9 @@ def write_outputs(
         "noise_std": _floats(ident.fit.sigma),
         "validation": {k: v.as_dict() for k, v in ident.validation.items()},
         "uncertainty": bounds.as_dict() if bounds is not None else None,
-        "model_file": str(model_file) if model_file else None,
-        "campaign_file": str(campaign_file) if campaign_file else None,
+        # Relative to DIR (the folder is written under a temporary name, then renamed).
+        "model_file": model_file.name if model_file else None,
+        "campaign_file": campaign_file.name if campaign_file else None,
         "notes": list(dict.fromkeys(ident.train.notes + ident.test.notes)),
     }
     (folder / "identification.json").write_text(
