@@ -86,6 +86,7 @@ def test_noisy_real_looking_log_predicts_to_the_noise(true, start, noise) -> Non
     assert ident.validation["start"].rms_residual_all > 5 * noise
 
 
+@pytest.mark.slow  # 7 s alone; minutes where other jobs crowd the BLAS threads
 def test_noisy_panda_consistent_estimate_is_physical_and_simulates(panda_start) -> None:  # type: ignore[no-untyped-def]
     faults = Faults(noise_tau=0.3, noise_q=1e-5, noise_dq=1e-3)
     log = realistic(

@@ -10,6 +10,7 @@ states the data visited (the workspace it covered) and over plants on the ellips
 * α = sup ‖I − B⁻¹ B̂‖ (eq. 3.29–3.30), B̂ the identified model's;
 * Φ = sup ‖ñ‖ = sup ‖n̂ − n‖ (eq. 3.31), plus the validation residual's RMS norm (what no
   parameter explains: unmodelled effects and the sensors' noise) as Φ_residual;
+* plants whose B(q) is not positive definite at some state are left out (no arm has them);
 * B_m, B_M bound ‖B⁻¹‖ (eq. 3.32); ρ = rho0 + rho1 ‖ξ‖ of eq. 3.34 with Q_M = sup ‖q̈‖ of
   the data.
 """
@@ -45,6 +46,7 @@ class Uncertainty:
     rho1: float
     plants: int
     states: int
+    impossible: int = 0
     confidence: float = CONFIDENCE
 
     def as_dict(self) -> dict[str, float]:
@@ -53,7 +55,8 @@ class Uncertainty:
     def describe(self) -> list[str]:
         lines = [
             f"bounds of §3.2 over the data's workspace ({self.states} states) and the "
-            f"{self.confidence:.0%} confidence region ({self.plants} plants on its boundary):",
+            f"{self.confidence:.0%} confidence region ({self.plants} plants on its boundary; "
+            f"{self.impossible} more left out, their B(q) not positive definite):",
             f"  α = {self.alpha:.4g} (eq. 3.29–3.30), Φ = {self.Phi:.4g} N·m from the parameters "
             f"+ {self.Phi_residual:.4g} N·m validation residual (eq. 3.31)",
             f"  B_m = {self.B_m:.4g}, B_M = {self.B_M:.4g} 1/(kg·m²) (eq. 3.32), "
@@ -111,6 +114,10 @@ def uncertainty(
     B_hat = np.einsum("sjir,r->sij", B_cols, pi_model)
     B = np.einsum("sjir,pr->psij", B_cols, pis)  # (P, S, n, n)
     eig = np.linalg.eigvalsh(B)
+    # A plant whose B(q) is not positive definite somewhere is no arm: the region that counts
+    # is the ellipsoid's physically possible part.
+    possible = eig[..., 0].min(axis=1) > 0
+    B, eig, pis = B[possible], eig[possible], pis[possible]
     B_m, B_M = float(1 / eig[..., -1].max()), float(1 / eig[..., 0].min())
     residual = np.eye(n) - np.linalg.solve(B, np.broadcast_to(B_hat, B.shape))
     alpha = float(np.linalg.norm(residual, ord=2, axis=(-2, -1)).max())
@@ -119,6 +126,8 @@ def uncertainty(
     Phi_residual = float(np.linalg.norm(ident.validation["identified"].rms_residual))
     Q_M = float(np.linalg.norm(data.ddq, axis=-1).max())
     rho0, rho1 = bound_rho(alpha, Q_M, B_M, Phi + Phi_residual, K_norm)
+    kept = int(possible[1:].sum())  # the centre is not a boundary plant
     return Uncertainty(
-        alpha, Phi, Phi_residual, B_m, B_M, Q_M, K_norm, rho0, rho1, plants, len(index)
-    )
+        alpha, Phi, Phi_residual, B_m, B_M, Q_M, K_norm, rho0, rho1, kept, len(index),
+        plants - kept,
+    )  # fmt: skip
