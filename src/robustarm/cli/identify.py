@@ -59,6 +59,9 @@ def register(sub: Any) -> None:
     p.add_argument("--decimate", type=int, default=1, help="keep every k-th sample (default 1)")
     p.add_argument("--trim", type=float, default=None,
                    help="seconds dropped at each end (default 5 / cutoff)")  # fmt: skip
+    p.add_argument("--torque-shift", type=float, default=0.0, metavar="SECONDS",
+                   help="the logged torque stamped t acted at t + SECONDS (half the control "
+                   "period for a simulated run's held torques)")  # fmt: skip
     p.add_argument("--no-viscous", action="store_true", help="no viscous friction columns")
     p.add_argument("--no-coulomb", action="store_true", help="no Coulomb friction columns")
     p.add_argument("--smooth-coulomb", type=float, default=0.0, metavar="V",
@@ -103,7 +106,9 @@ def cmd_identify(args: argparse.Namespace) -> int:
         )
     except ValueError as exc:
         raise ConfigError(f"--smooth-coulomb: {exc}") from None
-    cleaning = Cleaning(args.cutoff, args.order, args.dt, args.decimate, args.trim)
+    cleaning = Cleaning(
+        args.cutoff, args.order, args.dt, args.decimate, args.trim, args.torque_shift
+    )
     options = IdentifyOptions(terms, cleaning, args.holdout, weighted=not args.ols)
     print(
         run_identify(
