@@ -208,7 +208,7 @@ def physical_fit(
     # ‖A π − b‖² = ‖R π − c‖² + const with [R c] the triangle of the QR of [A b]: the fit runs
     # on p rows, not N n.
     p = W.shape[1]
-    Rc = np.linalg.qr(np.column_stack([W * sw[:, None], y * sw]), mode="r")
+    Rc: Array = np.asarray(np.linalg.qr(np.column_stack([W * sw[:, None], y * sw]), mode="r"))
     R, c = Rc[:p, :p], Rc[:p, p]
     pi0 = param.pi(param.theta0)
     lam = prior * np.linalg.norm(R, axis=0)
