@@ -27,11 +27,14 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="keep the outputs here")
     args = parser.parse_args()
     # The repository root instead of this folder (whose pinocchio.py would shadow Pinocchio).
-    sys.path[0] = str(Path(__file__).resolve().parents[1])
+    root = Path(__file__).resolve().parents[1]
+    sys.path[0] = str(root)
+    sys.path.insert(1, str(root / "tests" / "workflows" / "identify"))
+    from identify_arms import exciting, panda_true
+
     from robustarm.models.robots import load_robot
     from robustarm.workflows.identify import write_csv
     from robustarm.workflows.identify.synthetic import Faults, realistic, sampled_log
-    from tests.workflows.identify.conftest import exciting, panda_true
 
     start = load_robot("panda")
     log = sampled_log(panda_true(), exciting(start), 21.5)  # type: ignore[arg-type]

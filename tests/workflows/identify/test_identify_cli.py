@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from identify_arms import GEARS, exciting, two_link_true
 
 from robustarm.cli import main
 from robustarm.config import load_experiment
@@ -16,7 +17,6 @@ from robustarm.models.closed_form.two_link import TwoLinkArm
 from robustarm.workflows.identify import write_csv
 from robustarm.workflows.identify.synthetic import Faults, realistic, sampled_log
 from robustarm.workflows.run import run_experiment
-from tests.workflows.identify.conftest import GEARS, exciting, two_link_true
 
 GEAR_PARAMS = ["--param", "k_r1=100", "--param", "k_r2=100"]
 
