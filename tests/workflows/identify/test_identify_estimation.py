@@ -10,6 +10,7 @@ from robustarm.control import ComputedTorque
 from robustarm.models.closed_form.scara import ScaraArm
 from robustarm.models.closed_form.two_link import TwoLinkArm
 from robustarm.models.regressors import FrictionTerms, friction_values, model_regressor
+from robustarm.models.robots import load_robot
 from robustarm.plant import Plant
 from robustarm.simulate import simulate
 from robustarm.workflows.identify import Cleaning, IdentifyOptions, identify
@@ -112,3 +113,17 @@ def test_noisy_panda_consistent_estimate_is_physical_and_simulates(panda_start) 
     )  # fmt: skip
     assert not result.diverged
     assert np.all(np.isfinite(result.q)) and np.abs(result.e).max() < 0.2
+
+
+def test_small_tree_consistent_estimate_has_positive_definite_pseudo_inertias() -> None:
+    """The SCARA as a Pinocchio tree (4 bodies), the plant its 'wrong' tree: the log-Cholesky fit
+    keeps every body physical while it predicts as well as least squares."""
+    start = load_robot("scara_pinocchio")
+    true = load_robot("scara_pinocchio_wrong")
+    faults = Faults(noise_tau=0.05, noise_q=1e-5, noise_dq=1e-3)
+    log = realistic(sampled_log(true, exciting(start), 20.0), faults, np.random.default_rng(3))
+    ident = identify([log], start, IdentifyOptions(cleaning=Cleaning(cutoff=2.0)))
+    assert ident.validation["physical"].rms_residual_all < 1.2 * 0.05
+    assert ident.validation["start"].rms_residual_all > 2 * 0.05
+    bodies = ident.physical.parameter_vector()[:40].reshape(4, 10)  # type: ignore[union-attr]
+    assert all(np.linalg.eigvalsh(pseudo_inertia(b)).min() > 0 for b in bodies)

@@ -43,7 +43,7 @@ class Limits:
         tree = getattr(model, "tree", None)
         if tree is not None:
             lo, hi = np.asarray(tree.lowerPositionLimit), np.asarray(tree.upperPositionLimit)
-            finite = np.isfinite(lo) & np.isfinite(hi) & (hi - lo < 1e3)
+            finite = (np.abs(lo) < 1e3) & (np.abs(hi) < 1e3)  # Pinocchio's "none" is ±1.8e308
             low, high = np.where(finite, lo, low), np.where(finite, hi, high)
             v = np.asarray(tree.velocityLimit)
             vel = np.where((v > 0) & (v < velocity), v, vel)
