@@ -44,6 +44,7 @@ if TYPE_CHECKING:
         ControllerConfig,
         ExperimentConfig,
         FixedRhoConfig,
+        FourierConfig,
         FrictionConfig,
         HoldConfig,
         ModelConfig,
@@ -109,6 +110,7 @@ _HOMES: dict[str, str] = {
     "SinusoidConfig": "robustarm.config.schema",
     "SlidingModeConfig": "robustarm.config.schema",
     "SlotineLiConfig": "robustarm.config.schema",
+    "FourierConfig": "robustarm.config.schema",
     "TrajectoryConfig": "robustarm.config.schema",
     "TreeChangeConfig": "robustarm.config.schema",
 }
@@ -127,6 +129,7 @@ __all__ = [
     "ControllerConfig",
     "ExperimentConfig",
     "FixedRhoConfig",
+    "FourierConfig",
     "FrictionConfig",
     "HoldConfig",
     "ModelConfig",

@@ -9,6 +9,7 @@ import numpy as np
 from robustarm.config import (
     ConfigError,
     ExperimentConfig,
+    FourierConfig,
     HoldConfig,
     QuinticConfig,
     RaisedCosineConfig,
@@ -22,7 +23,7 @@ from robustarm.control import Controller
 from robustarm.models.base import Model
 from robustarm.plant import Plant
 from robustarm.simulate import SimulationOptions
-from robustarm.trajectories import Hold, Quintic, Sinusoid, Trajectory
+from robustarm.trajectories import Fourier, Hold, Quintic, Sinusoid, Trajectory
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,8 @@ def build_trajectory(config: TrajectoryConfig) -> Trajectory:
             return Quintic(config.times, config.points)
         case HoldConfig():
             return Hold(config.position)
+        case FourierConfig():
+            return Fourier(config.omega, config.offset, config.sine, config.cosine)
     raise AssertionError(config)
 
 
