@@ -107,7 +107,7 @@ def test_a_non_xml_urdf_is_one_line_without_urdfdoms_log(tmp_path, capfd) -> Non
     assert code == 2
     assert err.strip().splitlines() == [
         f"robustarm run: error: plant.urdf: {tmp_path / 'arm.urdf'}: not a valid URDF model "
-        f"(The file {tmp_path / 'arm.urdf'} does not contain a valid URDF model.)"
+        "(not XML: syntax error: line 1, column 0)"
     ]
 
 

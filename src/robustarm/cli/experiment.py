@@ -77,7 +77,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
     import numpy as np
 
-    from robustarm.workflows.reproduce import progress_bar
+    from robustarm.output.progress import progress_bar
     from robustarm.workflows.run import run_experiment, write_run
 
     with progress_bar(config.name) as progress:

@@ -21,7 +21,8 @@ from robustarm.config import (
 from robustarm.config.builders import build
 from robustarm.output.folders import atomic_folder, check_replaceable
 from robustarm.output.plots.compare import COMPARE_PLOTS, comparison_figure
-from robustarm.workflows.reproduce import comparison_table, progress_bar
+from robustarm.output.progress import progress_bar
+from robustarm.workflows.reproduce import comparison_table
 from robustarm.workflows.run import describe, resolved_config, run_experiment, write_run
 
 # The sections that must agree for a comparison to be fair; only the controller may differ.

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -16,21 +15,10 @@ from robustarm.experiments import FIGURES, bundled_experiments
 from robustarm.metrics import SETTLING_TOLERANCE
 from robustarm.output.folders import atomic_folder, prepare_output_root
 from robustarm.output.plots.run import figure
+from robustarm.output.progress import progress_bar
 from robustarm.output.report import write_index, write_report
 from robustarm.result import Result
 from robustarm.workflows.run import describe, lyapunov_of, run_experiment, write_run
-
-
-@contextlib.contextmanager
-def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
-    """A tqdm bar over simulated samples (shown on terminals only), as a progress callback."""
-    with tqdm(desc=label, unit="sample", unit_scale=True, disable=None, leave=False) as bar:
-
-        def update(done: int, total: int) -> None:
-            bar.total = total
-            bar.update(done - bar.n)
-
-        yield update
 
 
 def _simulate_once(

@@ -26,7 +26,6 @@ from robustarm.config.builders import Experiment, build
 from robustarm.config.builders.conditions import describe_conditions
 from robustarm.config.builders.robot import PAYLOAD_FIELD
 from robustarm.control import RobustInverseDynamics
-from robustarm.output.plots.run import save_plots
 from robustarm.result import Result
 from robustarm.simulate import run_simulation
 
@@ -117,6 +116,8 @@ def lyapunov_of(experiment: Experiment) -> np.ndarray | None:
 
 def write_run(folder: Path, experiment: Experiment, result: Result, *, title: str = "") -> None:
     """Fill an existing folder with the run's config, series, metrics and plots."""
+    from robustarm.output.plots.run import save_plots  # matplotlib: once there is a run to draw
+
     folder = Path(folder)
     config = resolved_config(experiment)
     (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")

@@ -76,9 +76,12 @@ def _chain(config: ChainConfig) -> Model:
 
 def _load(robot: str, urdf: str | None, locked: tuple[str, ...], tip: str, path: str) -> Model:
     if urdf is not None:
-        from robustarm.models.tree.build import from_urdf
+        from robustarm.models.tree.physics import check_urdf_source
 
         try:
+            check_urdf_source(urdf)  # a bad file is refused before Pinocchio is imported
+            from robustarm.models.tree.build import from_urdf
+
             return from_urdf(urdf, locked_joints=locked, tip_frame=tip)
         except ValueError as exc:  # RobotDescriptionError names the file
             raise ConfigError(f"{path}.urdf: {exc}") from None

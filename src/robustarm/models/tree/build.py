@@ -19,9 +19,7 @@ from robustarm.models.tree.chain import Chain, ChainJoint
 from robustarm.models.tree.convert import se3, spatial_inertia
 from robustarm.models.tree.errors import RobotDescriptionError
 from robustarm.models.tree.model import PinocchioModel
-from robustarm.models.tree.physics import check_mass_matrix, check_urdf_inertials
-
-URDF_STRING = "<URDF string>"
+from robustarm.models.tree.physics import URDF_STRING, check_mass_matrix, check_urdf_source
 
 
 @contextlib.contextmanager
@@ -39,18 +37,11 @@ def _native_stderr_silenced() -> Iterator[None]:
         os.close(saved)
 
 
-def _check_inertials(xml: str, origin: str) -> None:
-    try:
-        check_urdf_inertials(xml)
-    except RobotDescriptionError as error:
-        raise RobotDescriptionError(f"{origin}: {error}") from None
-
-
 def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
     """Parse a URDF file path or an XML string; return the tree and the name to report."""
+    check_urdf_source(source)
     text = os.fspath(source)
     if isinstance(source, str) and text.lstrip().startswith("<"):
-        _check_inertials(text, URDF_STRING)
         try:
             with _native_stderr_silenced():
                 return pin.buildModelFromXML(text), URDF_STRING
@@ -58,10 +49,7 @@ def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
             raise RobotDescriptionError(
                 f"{URDF_STRING}: not a valid URDF model ({error})"
             ) from None
-    path = Path(text)
-    if not path.is_file():
-        raise RobotDescriptionError(f"{path}: URDF file not found")
-    _check_inertials(path.read_text(encoding="utf-8", errors="replace"), str(path))
+    path = Path(text)  # there and XML: check_urdf_source said so
     try:
         with _native_stderr_silenced():
             return pin.buildModelFromUrdf(str(path)), str(path)

@@ -10,7 +10,9 @@ have a positive definite joint-space inertia B(q): every joint must move some ma
 from __future__ import annotations
 
 import math
+import os
 import xml.etree.ElementTree as ET
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -33,13 +35,36 @@ def _number(link: str, quantity: str, text: str | None) -> float:
     return value
 
 
-def check_urdf_inertials(xml: str) -> None:
-    """Raise RobotDescriptionError naming the link, the quantity and the value of the first
-    ``<inertial>`` of ``xml`` (a URDF document) that no rigid body can have."""
+URDF_STRING = "<URDF string>"  # how a URDF given as text is named in messages
+
+
+def check_urdf_source(source: str | os.PathLike[str]) -> None:
+    """Raise RobotDescriptionError, naming the file, for a URDF (a path, or a document starting
+    with ``<``) that is missing, not XML, or has an inertial no rigid body can have. Needs no
+    Pinocchio, so a bad file is refused before that import."""
+    text = os.fspath(source)
+    if isinstance(source, str) and text.lstrip().startswith("<"):
+        origin, xml = URDF_STRING, text
+    else:
+        path = Path(text)
+        if not path.is_file():
+            raise RobotDescriptionError(f"{path}: URDF file not found")
+        origin, xml = str(path), path.read_text(encoding="utf-8", errors="replace")
     try:
         root = ET.fromstring(xml)
-    except ET.ParseError:
-        return  # not XML: the URDF parser says so in its own words
+    except ET.ParseError as error:
+        raise RobotDescriptionError(
+            f"{origin}: not a valid URDF model (not XML: {error})"
+        ) from None
+    try:
+        check_urdf_inertials(root)
+    except RobotDescriptionError as error:
+        raise RobotDescriptionError(f"{origin}: {error}") from None
+
+
+def check_urdf_inertials(root: ET.Element) -> None:
+    """Raise RobotDescriptionError naming the link, the quantity and the value of the first
+    ``<inertial>`` of the URDF document ``root`` that no rigid body can have."""
     for link in root.iter("link"):
         name = link.get("name", "?")
         inertial = link.find("inertial")
