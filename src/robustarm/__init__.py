@@ -43,7 +43,7 @@ if TYPE_CHECKING:
     )
     from robustarm.plant import Plant
     from robustarm.result import Result
-    from robustarm.simulate import simulate
+    from robustarm.simulate import SimulationOptions, run_simulation, simulate
     from robustarm.trajectories import Hold, Quintic, Reference, Sinusoid, seed_reference
     from robustarm.workflows.run import run_experiment
 
@@ -74,6 +74,8 @@ _HOMES: dict[str, str] = {
     "inverse_dynamics": "robustarm.models",
     "Plant": "robustarm.plant",
     "Result": "robustarm.result",
+    "SimulationOptions": "robustarm.simulate",
+    "run_simulation": "robustarm.simulate",
     "simulate": "robustarm.simulate",
     "Hold": "robustarm.trajectories",
     "Quintic": "robustarm.trajectories",
@@ -104,6 +106,7 @@ __all__ = [
     "Result",
     "RobustInverseDynamics",
     "Sensors",
+    "SimulationOptions",
     "Sinusoid",
     "TwoLinkArm",
     "TwoLinkParams",
@@ -114,6 +117,7 @@ __all__ = [
     "load_experiment",
     "lyapunov_matrix",
     "run_experiment",
+    "run_simulation",
     "seed_reference",
     "simulate",
 ]
