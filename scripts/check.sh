@@ -7,4 +7,7 @@ python3 -m venv .venv
 .venv/bin/pip install -q --disable-pip-version-check -e '.[dev]'
 echo "== ruff" && .venv/bin/ruff check src tests examples && .venv/bin/ruff format --check src tests examples
 echo "== mypy" && .venv/bin/mypy
-echo "== pytest" && .venv/bin/pytest -q
+echo "== import layers" && .venv/bin/lint-imports
+# Two workers, a test file each at a time (module fixtures are not built twice): the numba
+# compiles and the campaigns' worker processes keep both cores busy.
+echo "== pytest" && .venv/bin/pytest -q -n 2 --dist loadfile

@@ -67,6 +67,7 @@ def describe_error(exc: BaseException) -> str:
     return text
 
 
+CHECK_TIMEOUT = 10.0  # [s] for the connection check before a campaign starts
 PARENT_POLL = 0.5  # [s] how often a worker checks that the campaign that started it is alive
 
 
@@ -203,19 +204,21 @@ class DaskExecutor:
                 "tcp://10.0.0.5:8786 (protocols: tcp, tls, ucx)"
             )
 
-    def _client(self) -> Any:
+    def _client(self, timeout: float | None = None) -> Any:
         try:
             from distributed import Client
         except ImportError:
             raise ConfigError('--cluster needs Dask: pip install "dask[distributed]"') from None
         try:
-            return Client(self.address, timeout=f"{self.timeout}s")
+            return Client(self.address, timeout=f"{timeout or self.timeout}s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
 
     def check(self) -> None:
-        """Connect once and close: a campaign checks its cluster before it creates anything."""
-        self._client().close()
+        """Connect once and close: a campaign checks its cluster before it creates anything
+        (a scheduler that is up answers at once; Dask retries a refused connection until the
+        timeout, so the check waits 10 s at most)."""
+        self._client(min(self.timeout, CHECK_TIMEOUT)).close()
 
     def run(
         self,
