@@ -93,3 +93,15 @@ def test_a_change_that_makes_a_body_unphysical_is_refused(tmp_path, capfd) -> No
     path.write_text(text, encoding="utf-8")
     assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
     assert "mass" in capfd.readouterr().err
+
+
+def test_a_closed_form_link_without_mass_or_inertia_is_refused(tmp_path, capfd) -> None:
+    path = tmp_path / "massless.toml"
+    text = EXPERIMENT.replace('urdf = "{urdf}"', 'robot = "two_link"\n[plant.params]\n')
+    text = text.replace("position = [0.1]", "position = [0.1, 0.2]")
+    text = text.replace("Kp = [49]", "Kp = [49, 64]").replace("Kd = [14]", "Kd = [14, 16]")
+    text = text.replace("[plant.params]\n", "[plant.params]\nm_l2 = 0\nI_l2 = 0\n")
+    path.write_text(text, encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capfd.readouterr().err
+    assert "plant: the joint-space inertia B(q) is not positive definite" in err

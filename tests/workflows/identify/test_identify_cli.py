@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from identify_arms import GEARS, exciting, two_link_true
 
 from robustarm.cli import main
 from robustarm.config import load_experiment
@@ -17,6 +16,7 @@ from robustarm.models.closed_form.two_link import TwoLinkArm
 from robustarm.workflows.identify import write_csv
 from robustarm.workflows.identify.synthetic import Faults, realistic, sampled_log
 from robustarm.workflows.run import run_experiment
+from tests.workflows.identify.identify_arms import GEARS, exciting, two_link_true
 
 GEAR_PARAMS = ["--param", "k_r1=100", "--param", "k_r2=100"]
 

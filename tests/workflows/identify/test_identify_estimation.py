@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from identify_arms import GEARS, exciting, panda_true, scara_true, two_link_true
 
 from robustarm.control import ComputedTorque
 from robustarm.models.closed_form.scara import ScaraArm
@@ -16,6 +15,13 @@ from robustarm.simulate import simulate
 from robustarm.workflows.identify import Cleaning, IdentifyOptions, identify
 from robustarm.workflows.identify.physical import pseudo_inertia
 from robustarm.workflows.identify.synthetic import Faults, realistic, sampled_log, tracking_log
+from tests.workflows.identify.identify_arms import (
+    GEARS,
+    exciting,
+    panda_true,
+    scara_true,
+    two_link_true,
+)
 
 EXACT = IdentifyOptions(cleaning=Cleaning(cutoff=0.0))
 LS_ONLY = IdentifyOptions(cleaning=Cleaning(cutoff=0.0), physical=False)

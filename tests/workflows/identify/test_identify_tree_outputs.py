@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from identify_arms import exciting, panda_true
 
 from robustarm.cli import main
 from robustarm.config import load_experiment
@@ -15,6 +14,7 @@ from robustarm.config.builders import build
 from robustarm.workflows.identify import write_csv
 from robustarm.workflows.identify.physical import pseudo_inertia
 from robustarm.workflows.identify.synthetic import Faults, realistic, sampled_log
+from tests.workflows.identify.identify_arms import exciting, panda_true
 
 
 @pytest.mark.slow  # 10 s alone; minutes where other jobs crowd the BLAS threads

@@ -215,6 +215,22 @@ def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
     return plant, model
 
 
+def _check_inertia(model: Model, path: str) -> None:
+    """ConfigError unless B(q) is positive definite at three fixed configurations: a closed
+    form whose link has no mass and no inertia (every parameter non-negative, yet no body)
+    cannot be simulated, whatever family it comes from."""
+    for step in (0.0, 0.3, 0.7):
+        q = np.full(model.n, step)
+        eigenvalues = np.linalg.eigvalsh(np.asarray(model.mass_matrix(q), dtype=float))
+        scale = max(1.0, float(np.abs(eigenvalues).max()))
+        if not (np.all(np.isfinite(eigenvalues)) and eigenvalues.min() > 1e-12 * scale):
+            raise ConfigError(
+                f"{path}: the joint-space inertia B(q) is not positive definite at q = "
+                f"{q.tolist()} (smallest eigenvalue {eigenvalues.min():.3g}): a link with no "
+                "mass and no inertia, or a negative one"
+            )
+
+
 def build_model_set(config: ExperimentConfig) -> tuple[Model, Model, Model | None]:
     """The plant's model, the controller's model, and the plant's model after
     ``[plant.payload_change]`` (None without one): the same arm with the new payload."""
@@ -244,6 +260,8 @@ def build_model_set(config: ExperimentConfig) -> tuple[Model, Model, Model | Non
     model = _with_payload(model, p.payload if m.payload is None else m.payload, "model.payload")
     if model.n != plant.n:
         raise ConfigError(f"model.robot: has {model.n} joints, the plant {plant.n}")
+    _check_inertia(plant, "plant")
+    _check_inertia(model, "model")
     change = p.payload_change
     after = None
     if change is not None:
