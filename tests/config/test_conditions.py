@@ -36,7 +36,7 @@ t_final = 0.2
 FULL = (
     BASE
     + """delay_samples = 1
-seed = 7
+noise_seed = 7
 [sensors]
 noise_q = [1e-4, 1e-4]
 resolution = ["2*pi/2**16", "2*pi/2**16"]
@@ -97,7 +97,7 @@ def test_overrides_switch_conditions_on(tmp_path) -> None:
         (
             "sensors.noise_q=[1e-4, 1e-4]",
             "actuators.torque_limit=[100, 50]",
-            "simulation.seed=3",
+            "simulation.noise_seed=3",
         ),
     )
     experiment, result = run_experiment(config)
@@ -133,8 +133,8 @@ def test_bad_conditions_name_the_key(tmp_path, extra: str, key: str) -> None:
     ("override", "key"),
     [
         ("simulation.delay_samples=2", "simulation.delay_samples = 2: expected 0 or 1"),
-        ("simulation.seed=-1", "simulation.seed = -1"),
-        ("simulation.seed=1.5", "simulation.seed = 1.5: expected an integer"),
+        ("simulation.noise_seed=-1", "simulation.noise_seed = -1"),
+        ("simulation.noise_seed=1.5", "simulation.noise_seed = 1.5: expected an integer"),
     ],
 )
 def test_bad_simulation_options_name_the_key(tmp_path, override: str, key: str) -> None:
@@ -173,4 +173,4 @@ def test_seed_noisy_runs_under_its_limits() -> None:
     assert result.signals["saturated"][:50].all()  # the seed's start asks for far more
     assert np.abs(result.signals["tau_command"]).max() > 5000
     assert experiment.plant.payload_change is not None
-    assert experiment.options.sensors.seed == config.simulation.seed
+    assert experiment.options.sensors.seed == config.simulation.noise_seed

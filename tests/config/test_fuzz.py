@@ -26,7 +26,7 @@ KEYS = [
     "name", "notes", "trajectory.type", "trajectory.start", "trajectory.omega", "controller.type",
     "controller.Kp", "controller.Kd", "controller.epsilon", "controller.rho.type",
     "controller.rho.rate", "controller.rho.rho_max", "controller.P", "simulation.t_final",
-    "simulation.dt_control", "simulation.substeps", "simulation.q0", "simulation.seed",
+    "simulation.dt_control", "simulation.substeps", "simulation.q0", "simulation.noise_seed",
     "simulation.delay_samples", "plant.robot", "plant.payload", "plant.params.a1", "model.com",
     "model.params.m_l1", "sensors.noise_q", "sensors.velocity", "actuators.torque_limit",
     "disturbance.amplitude", "disturbance.omega", "analysis.grid_points", "bogus.key",

@@ -24,15 +24,15 @@ from robustarm.models.base_parameters import base_parameters
 from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
 from robustarm.models.friction import Friction
 from robustarm.models.lagrange import LagrangianChain
-from robustarm.models.lagrange.motor_scara import MotorScaraParams
-from robustarm.models.lagrange.regressor import inertia_first_order, parameter_names
-from robustarm.models.lagrange.serial_chain import (
+from robustarm.models.lagrange.dh_chain import (
+    DHChain,
     DHJoint,
     Link,
     Rotor,
-    SerialChain,
     diagonal_inertia,
 )
+from robustarm.models.lagrange.motor_scara import MotorScaraParams
+from robustarm.models.lagrange.regressor import inertia_first_order, parameter_names
 from robustarm.models.registry import six_joint_chain
 from robustarm.models.robots import load_robot
 from robustarm.models.scara_geometry import REAL, WRONG
@@ -332,16 +332,14 @@ def test_six_joint_base_parameters_reproduce_torque(rng) -> None:
         (lambda: Link(1.0, com=(0, float("nan"), 0)), "3 finite numbers"),
         (lambda: DHJoint("spherical"), "revolute"),
         (lambda: Rotor(inertia=-1e-3), "rotor inertia"),
-        (lambda: SerialChain((DHJoint(),), ()), "1 joints"),
-        (lambda: SerialChain((DHJoint(),), (Link(1.0),), (Rotor(), Rotor())), "expected 0 or 1"),
-        (lambda: SerialChain((), ()), "at least one joint"),
+        (lambda: DHChain((DHJoint(),), ()), "1 joints"),
+        (lambda: DHChain((DHJoint(),), (Link(1.0),), (Rotor(), Rotor())), "expected 0 or 1"),
+        (lambda: DHChain((), ()), "at least one joint"),
         (lambda: MotorScaraParams(a1=-0.1), "MotorScaraParams.a1"),
         (lambda: LagrangianChain.two_link(MOTORS, joint_friction=Friction((1, 2, 3))), "3 values"),
         (lambda: LagrangianChain.two_link(MOTORS).with_payload(-1.0), "payload"),
         (
-            lambda: LagrangianChain(
-                SerialChain((DHJoint(),), (Link(1.0),)), joint_names=("a", "b")
-            ),
+            lambda: LagrangianChain(DHChain((DHJoint(),), (Link(1.0),)), joint_names=("a", "b")),
             "2 joint names",
         ),
     ],

@@ -24,7 +24,7 @@ from robustarm.models.bodies import Placement, RigidBody, point_mass, solid_box
 from robustarm.models.conformance import check_model
 from robustarm.models.robots import builtin_robots, load_robot
 from robustarm.models.tree.build import from_chain, from_urdf
-from robustarm.models.tree.chain import Chain, ChainJoint
+from robustarm.models.tree.chain import BodyChain, ChainJoint
 from robustarm.models.tree.errors import RobotDescriptionError
 from robustarm.models.tree.model import PinocchioModel, with_payload
 from robustarm.models.tree.two_link import two_link_tree
@@ -170,7 +170,7 @@ def test_chain_with_unaligned_and_prismatic_joints(rng) -> None:
     """A general chain passes the conformance checks, and a motor adds k_r² I_m to b_ii."""
     body = solid_box((0.3, 0.05, 0.04), 2700.0, (0.15, 0.0, 0.0))
 
-    def chain(rotor: float) -> Chain:
+    def chain(rotor: float) -> BodyChain:
         joints = (
             ChainJoint("j1", "revolute", (0.0, 0.0, 1.0), bodies=(body,)),
             ChainJoint(
@@ -184,7 +184,7 @@ def test_chain_with_unaligned_and_prismatic_joints(rng) -> None:
             ),
             ChainJoint("j3", "prismatic", (1.0, 0.0, 0.2), Placement((0.3, 0, 0)), (body,)),
         )
-        return Chain(joints, tip=Placement((0.3, 0.0, 0.0)))
+        return BodyChain(joints, tip=Placement((0.3, 0.0, 0.0)))
 
     plain, geared = from_chain(chain(0.0)), from_chain(chain(1e-4))
     assert plain.joint_units == ("rad", "rad", "m")

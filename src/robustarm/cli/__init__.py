@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from collections.abc import Sequence
 
 from robustarm import __version__
@@ -57,6 +58,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    # A renamed key (config.files.RENAMED) is one line on stderr, not a source excerpt.
+    warnings.formatwarning = lambda message, category, *_a, **_k: (
+        f"robustarm {args.command}: {category.__name__}: {message}\n"
+    )
     try:
         return int(args.handler(args))
     except ConfigError as exc:

@@ -27,6 +27,7 @@ if TYPE_CHECKING:
         dump_experiment,
         load_experiment,
         load_table,
+        parse_experiment,
         to_table,
     )
     from robustarm.config.reader import (
@@ -79,6 +80,7 @@ _HOMES: dict[str, str] = {
     "dump_experiment": "robustarm.config.files",
     "load_experiment": "robustarm.config.files",
     "load_table": "robustarm.config.files",
+    "parse_experiment": "robustarm.config.files",
     "to_table": "robustarm.config.files",
     "parse_section": "robustarm.config.reader",
     "AdaptiveRhoConfig": "robustarm.config.schema",
@@ -156,6 +158,7 @@ __all__ = [
     "dump_experiment",
     "load_experiment",
     "load_table",
+    "parse_experiment",
     "parse_section",
     "to_table",
 ]

@@ -6,6 +6,7 @@ import dataclasses
 import re
 import tomllib
 import typing
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -72,14 +73,39 @@ def check_experiment(config: ExperimentConfig) -> None:
     sim = config.simulation
     if sim.delay_samples not in (0, 1):
         raise ConfigError(f"simulation.delay_samples = {sim.delay_samples!r}: expected 0 or 1")
-    if sim.seed < 0:
-        raise ConfigError(f"simulation.seed = {sim.seed!r}: expected an integer >= 0")
+    if sim.noise_seed < 0:
+        raise ConfigError(f"simulation.noise_seed = {sim.noise_seed!r}: expected an integer >= 0")
     a = config.analysis
     if a.grid_points < 1:
         raise ConfigError(f"analysis.grid_points = {a.grid_points}: expected an integer >= 1")
     for key in ("error_range", "error_rate_range", "velocity_range"):
         if not getattr(a, key) > 0:
             raise ConfigError(f"analysis.{key} = {getattr(a, key)!r}: expected a positive range")
+
+
+# Keys renamed so that each name has one meaning (old key -> new key, both "section.field").
+RENAMED = {"simulation.seed": "simulation.noise_seed"}  # "seed" is also the thesis
+
+
+def rename_old_keys(table: dict[str, Any]) -> None:
+    """Move each renamed key of ``table`` to its new name, with a one-line FutureWarning."""
+    for old, new in RENAMED.items():
+        section, key = old.split(".")
+        fields = table.get(section)
+        if not isinstance(fields, dict) or key not in fields:
+            continue
+        new_key = new.split(".")[1]
+        if new_key in fields:
+            raise ConfigError(f"{old} and {new} are the same setting: keep {new} only")
+        fields[new_key] = fields.pop(key)
+        warnings.warn(f"{old} is now called {new}: rename it in the file", FutureWarning, 2)
+
+
+def parse_experiment(table: dict[str, Any]) -> ExperimentConfig:
+    """An experiment's raw table (renamed keys moved first) read into its config."""
+    rename_old_keys(table)
+    config: ExperimentConfig = parse_section(ExperimentConfig, table)
+    return config
 
 
 def load_table(path: str | Path) -> dict[str, Any]:
@@ -102,7 +128,7 @@ def load_experiment(path: str | Path, overrides: tuple[str, ...] = ()) -> Experi
     table = load_table(path)
     for assignment in overrides:
         apply_override(table, assignment)
-    config = parse_section(ExperimentConfig, table)
+    config = parse_experiment(table)
     check_experiment(config)
     # A file named in a file is relative to that file, as an include would be.
     urdf = config.plant.urdf

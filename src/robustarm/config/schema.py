@@ -215,7 +215,7 @@ class SimulationConfig:
     dq0: tuple[float, ...] | None = None
     divergence_bound: float = 1e6
     delay_samples: int = 0  # 1: the torque computed at t_k is applied over [t_{k+1}, t_{k+2})
-    seed: int = 0  # the seed of the sensors' noise (numpy.random.default_rng)
+    noise_seed: int = 0  # the seed of the sensors' noise (numpy.random.default_rng)
 
 
 @dataclass(frozen=True)

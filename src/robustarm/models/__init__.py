@@ -13,17 +13,17 @@ from robustarm.models.base import (
 from robustarm.models.closed_form.two_link import TwoLinkArm, TwoLinkParams
 from robustarm.models.friction import Friction
 from robustarm.models.lagrange import LagrangianChain
-from robustarm.models.lagrange.serial_chain import DHJoint, Link, Rotor, SerialChain
+from robustarm.models.lagrange.dh_chain import DHChain, DHJoint, Link, Rotor
 from robustarm.models.robots import builtin_robots, load_robot
 
 __all__ = [
+    "DHChain",
     "DHJoint",
     "Friction",
     "LagrangianChain",
     "Link",
     "Model",
     "Rotor",
-    "SerialChain",
     "TwoLinkArm",
     "TwoLinkParams",
     "bias_forces",

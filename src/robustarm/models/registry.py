@@ -68,7 +68,7 @@ def six_joint_chain(seed: int | np.random.Generator = 6) -> Any:
     """A generic RRPRRR chain (a LagrangianChain): random DH table, centres of mass, inertia
     tensors and motors, drawn from ``seed`` (a Generator is drawn from as it is)."""
     from robustarm.models.lagrange import LagrangianChain
-    from robustarm.models.lagrange.serial_chain import DHJoint, Link, Rotor, SerialChain
+    from robustarm.models.lagrange.dh_chain import DHChain, DHJoint, Link, Rotor
 
     rng = np.random.default_rng(seed)
 
@@ -103,7 +103,7 @@ def six_joint_chain(seed: int | np.random.Generator = 6) -> Any:
         Rotor(rng.uniform(0.1, 1.0), rng.uniform(1e-4, 1e-3), rng.uniform(-80, 80), 2e-4)
         for _ in kinds
     )
-    return LagrangianChain(SerialChain(joints, links, rotors, gravity_vector=(0.0, 0.0, -9.81)))
+    return LagrangianChain(DHChain(joints, links, rotors, gravity_vector=(0.0, 0.0, -9.81)))
 
 
 def _lagrange_examples() -> dict[str, Callable[[], Model]]:

@@ -15,7 +15,7 @@ from robustarm.config import (
     ExperimentConfig,
     apply_override,
     check_experiment,
-    parse_section,
+    parse_experiment,
     to_table,
 )
 from robustarm.config.builders import build
@@ -54,7 +54,7 @@ def variant_configs(path: Path, overrides: Sequence[str] = ()) -> list[Experimen
         for assignment in overrides:
             apply_override(table, assignment)
         try:
-            config = parse_section(ExperimentConfig, table)
+            config = parse_experiment(table)
             check_experiment(config)
         except ConfigError as exc:
             raise ConfigError(f"{path} ({point.label}): {exc}") from None

@@ -85,11 +85,11 @@ def test_a_runs_seed_seeds_its_sensors() -> None:
     }
     campaign = expand(parse_campaign(text, folder=Path("."), default_name="c"))
     specs = [run_spec(campaign, i) for i in range(campaign.n_runs)]
-    noise = [s.config.simulation.seed for s in specs]  # variant a: runs 0, 1; b: runs 2, 3
+    noise = [s.config.simulation.noise_seed for s in specs]  # variant a: runs 0, 1; b: runs 2, 3
     assert noise[0] != noise[1] and noise[0] == noise[2] and noise[1] == noise[3]
     assert noise[0] != specs[0].seed  # a stream apart from the parameter draws
-    # A grid over simulation.seed changes the noise (it is not overwritten).
-    text["grid"] = {"simulation.seed": [1, 2]}
+    # A grid over simulation.noise_seed changes the noise (it is not overwritten).
+    text["grid"] = {"simulation.noise_seed": [1, 2]}
     swept = expand(parse_campaign(text, folder=Path("."), default_name="c"))
-    seeds = [run_spec(swept, i).config.simulation.seed for i in range(swept.n_runs)]
+    seeds = [run_spec(swept, i).config.simulation.noise_seed for i in range(swept.n_runs)]
     assert seeds[0] != seeds[2] and seeds[1] != seeds[3]

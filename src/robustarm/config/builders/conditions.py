@@ -32,7 +32,7 @@ def _checked(section: str, make: Callable[[], T], n: int | None = None) -> T:
 
 
 def build_sensors(config: ExperimentConfig, n: int) -> Sensors | None:
-    """The sensors of ``[sensors]``, seeded by simulation.seed; None when they read the truth."""
+    """The sensors of ``[sensors]`` seeded by simulation.noise_seed; None if they read the truth."""
     c = config.sensors
     if c is None:
         return None
@@ -43,7 +43,7 @@ def build_sensors(config: ExperimentConfig, n: int) -> Sensors | None:
             noise_dq=c.noise_dq,
             resolution=c.resolution,
             velocity=c.velocity,
-            seed=config.simulation.seed,
+            seed=config.simulation.noise_seed,
         ),
         n,
     )
@@ -90,7 +90,7 @@ def describe_conditions(config: ExperimentConfig) -> list[str]:
         if s.velocity == "difference":
             sensed.append("q̇ by differencing")
         if sensed:
-            parts.append(f"sensors: {', '.join(sensed)} (seed {config.simulation.seed})")
+            parts.append(f"sensors: {', '.join(sensed)} (seed {config.simulation.noise_seed})")
     a = config.actuators
     if a is not None and a.torque_limit:
         parts.append(f"|τ| <= {_short(a.torque_limit)} N·m")

@@ -43,7 +43,7 @@ def _chain(config: ChainConfig) -> Model:
     """A programmatic chain from its config, as a Pinocchio tree."""
     from robustarm.models.bodies import Placement, RigidBody
     from robustarm.models.tree.build import from_chain
-    from robustarm.models.tree.chain import Chain, ChainJoint
+    from robustarm.models.tree.chain import BodyChain, ChainJoint
 
     def inertia(values: Any) -> Any:
         matrix = np.asarray(values, dtype=float)
@@ -69,7 +69,7 @@ def _chain(config: ChainConfig) -> Model:
             for j in config.joints
         )
         tip = Placement(vector3(config.tip_xyz))
-        return from_chain(Chain(joints, vector3(config.gravity), tip))
+        return from_chain(BodyChain(joints, vector3(config.gravity), tip))
     except ValueError as exc:
         raise ConfigError(f"plant.chain: {exc}") from None
 

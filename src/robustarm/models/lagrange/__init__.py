@@ -22,10 +22,10 @@ from robustarm.models.closed_form.scara import ScaraParams, params_from_geometry
 from robustarm.models.closed_form.two_link import TwoLinkParams
 from robustarm.models.friction import Friction
 from robustarm.models.lagrange.bodies import BodyTable, Configuration
-from robustarm.models.lagrange.motor_scara import MotorScaraParams, motor_scara_chain
+from robustarm.models.lagrange.dh_chain import DHChain
+from robustarm.models.lagrange.motor_scara import MotorScaraParams, motor_scara_dh_chain
 from robustarm.models.lagrange.regressor import chain_regressor, standard_parameters
-from robustarm.models.lagrange.robots import scara_chain, two_link_chain
-from robustarm.models.lagrange.serial_chain import SerialChain
+from robustarm.models.lagrange.robots import scara_dh_chain, two_link_dh_chain
 from robustarm.models.scara_geometry import JOINT_NAMES as SCARA_JOINT_NAMES
 from robustarm.models.scara_geometry import REAL
 from robustarm.types import Array
@@ -57,11 +57,11 @@ class LagrangianChain:
     :meth:`parameter_vector`), with the payload lumped into the last link.
     """
 
-    chain: SerialChain
+    chain: DHChain
     joint_friction: Friction = field(default_factory=Friction)
     payload: float = 0.0
     joint_names: tuple[str, ...] = ()
-    loaded_chain: SerialChain = field(init=False, repr=False, compare=False)
+    loaded_chain: DHChain = field(init=False, repr=False, compare=False)
     _table: BodyTable = field(init=False, repr=False, compare=False)
     _memo: _LastConfiguration = field(init=False, repr=False, compare=False)
 
@@ -92,7 +92,7 @@ class LagrangianChain:
     ) -> LagrangianChain:
         """The seed's two-link arm of §2.2 (frames at the link tips, rotor 2 on link 1); its
         m_p becomes the payload, so :meth:`with_payload` replaces it as the closed form's does."""
-        arm = two_link_chain(dataclasses.replace(params, m_p=0.0))
+        arm = two_link_dh_chain(dataclasses.replace(params, m_p=0.0))
         return cls(arm, joint_friction or Friction(), params.m_p)
 
     @classmethod
@@ -102,7 +102,7 @@ class LagrangianChain:
         """The seed's SCARA of §4.1–4.2 from the closed form's parameters (default: the real
         tree, ``params_from_geometry(REAL)``); its m_p becomes the payload."""
         p = params or params_from_geometry(REAL)
-        arm = scara_chain(dataclasses.replace(p, m_p=0.0))
+        arm = scara_dh_chain(dataclasses.replace(p, m_p=0.0))
         return cls(arm, joint_friction or Friction(), p.m_p, SCARA_JOINT_NAMES)
 
     @classmethod
@@ -111,7 +111,7 @@ class LagrangianChain:
     ) -> LagrangianChain:
         """A SCARA with motors, RRPR (see
         :class:`~robustarm.models.lagrange.motor_scara.MotorScaraParams`)."""
-        return cls(motor_scara_chain(params or MotorScaraParams()), joint_friction or Friction())
+        return cls(motor_scara_dh_chain(params or MotorScaraParams()), joint_friction or Friction())
 
     def with_payload(self, mass: float) -> LagrangianChain:
         """The same arm carrying a point mass [kg] at the tip of its last link (replacing any

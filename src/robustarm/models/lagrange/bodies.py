@@ -1,6 +1,6 @@
 """The rigid bodies of eq. 2.34 for a serial chain, and everything of them at one configuration.
 
-:class:`BodyTable` turns a :class:`~robustarm.models.lagrange.serial_chain.SerialChain` into arrays
+:class:`BodyTable` turns a :class:`~robustarm.models.lagrange.dh_chain.DHChain` into arrays
 once
 (links, then rotors: 2n bodies); :meth:`BodyTable.at` evaluates them at q, giving a
 :class:`Configuration` whose quantities (Jacobians, B, ∂B/∂q, the Christoffel symbols, g, U)
@@ -16,6 +16,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import NDArray
 
+from robustarm.models.lagrange.dh_chain import DHChain
 from robustarm.models.lagrange.dh_kinematics import (
     DHTable,
     Frames,
@@ -31,7 +32,6 @@ from robustarm.models.lagrange.kinetic_terms import (
     quadratic_partials,
     quadratic_terms,
 )
-from robustarm.models.lagrange.serial_chain import SerialChain
 from robustarm.types import Array
 
 
@@ -57,7 +57,7 @@ class BodyTable:
     gravity: Array
 
     @classmethod
-    def of(cls, chain: SerialChain) -> BodyTable:
+    def of(cls, chain: DHChain) -> BodyTable:
         n = chain.n
         gear = np.zeros((2 * n, n))
         gear[n + np.arange(n), np.arange(n)] = [r.gear_ratio for r in chain.rotors]

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from robustarm.models.lagrange.serial_chain import DHJoint
+from robustarm.models.lagrange.dh_chain import DHJoint
 from robustarm.types import Array
 
 FrameIndices = Sequence[int] | NDArray[np.int_]

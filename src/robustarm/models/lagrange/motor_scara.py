@@ -1,6 +1,6 @@
-"""A SCARA (RRPR) *with motors*, as a :class:`~robustarm.models.lagrange.serial_chain.SerialChain`.
+"""A SCARA (RRPR) *with motors*, as a :class:`~robustarm.models.lagrange.dh_chain.DHChain`.
 
-The seed's SCARA (§4.1–4.2, :func:`robustarm.models.lagrange.robots.scara_chain`) has no
+The seed's SCARA (§4.1–4.2, :func:`robustarm.models.lagrange.robots.scara_dh_chain`) has no
 motors. This one exists for what that one cannot show: every joint driven through a gear (a
 ball screw on the quill), so rotor i rides on link i − 1 and couples to the joints before it
 (e.g. b13 = k_r3 I_m3, the screw's rotor turning with link 2). The symbolic derivation
@@ -20,15 +20,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robustarm.models.lagrange.robots import rod_along_x
-from robustarm.models.lagrange.serial_chain import (
+from robustarm.models.lagrange.dh_chain import (
+    DHChain,
     DHJoint,
     Link,
     Matrix3,
     Rotor,
-    SerialChain,
     diagonal_inertia,
 )
+from robustarm.models.lagrange.robots import rod_along_x
 
 
 @dataclass(frozen=True)
@@ -122,10 +122,10 @@ def motor_scara_inertias(p: MotorScaraParams) -> tuple[Matrix3, Matrix3, Matrix3
     )
 
 
-def motor_scara_chain(p: MotorScaraParams) -> SerialChain:
+def motor_scara_dh_chain(p: MotorScaraParams) -> DHChain:
     """The SCARA of :class:`MotorScaraParams` as a serial chain (rotor i on link i − 1)."""
     I1, I2, I3, I4 = motor_scara_inertias(p)
-    return SerialChain(
+    return DHChain(
         joints=(
             DHJoint("revolute", a=p.a1, d=p.d1),
             DHJoint("revolute", a=p.a2),

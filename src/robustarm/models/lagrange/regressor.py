@@ -22,6 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from robustarm.models.lagrange.dh_chain import DHChain
 from robustarm.models.lagrange.dh_kinematics import (
     Frames,
     axis_partials,
@@ -36,7 +37,6 @@ from robustarm.models.lagrange.kinetic_terms import (
     quadratic_partials,
     quadratic_terms,
 )
-from robustarm.models.lagrange.serial_chain import SerialChain
 from robustarm.types import Array
 
 PARAMETERS_PER_JOINT = (
@@ -69,7 +69,7 @@ def parameter_names(n: int) -> tuple[str, ...]:
     return tuple(f"{name}_{i + 1}" for i in range(n) for name in PARAMETERS_PER_JOINT)
 
 
-def standard_parameters(chain: SerialChain) -> Array:
+def standard_parameters(chain: DHChain) -> Array:
     """π : (11 n,) of eq. 2.64 from the chain's links and rotors (eq. 2.56–2.61)."""
     blocks = []
     for i, link in enumerate(chain.links):
@@ -135,7 +135,7 @@ def _single(frames: Frames, frame: int, p: int) -> tuple[Array, Array]:
     )
 
 
-def chain_regressor(chain: SerialChain, q: Array, dq: Array, ddq: Array) -> Array:
+def chain_regressor(chain: DHChain, q: Array, dq: Array, ddq: Array) -> Array:
     """Y(q, q̇, q̈) : (..., n, 11 n) with τ = Y π (eq. 2.67–2.68), friction excluded.
 
     Depends on the geometry, the gear ratios and g_0 only, not on masses or inertias.

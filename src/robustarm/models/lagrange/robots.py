@@ -1,4 +1,4 @@
-"""The seed's robots as :class:`~robustarm.models.lagrange.serial_chain.SerialChain`\\ s, built
+"""The seed's robots as :class:`~robustarm.models.lagrange.dh_chain.DHChain`\\ s, built
 from the
 closed forms' own parameter sets: the two-link planar arm (§2.2, :class:`TwoLinkParams`) and
 the SCARA of §4.1–4.2 (:class:`~robustarm.models.closed_form.scara.ScaraParams`), so the
@@ -15,12 +15,12 @@ from collections.abc import Set
 
 from robustarm.models.closed_form.scara import ScaraParams
 from robustarm.models.closed_form.two_link import TwoLinkParams
-from robustarm.models.lagrange.serial_chain import (
+from robustarm.models.lagrange.dh_chain import (
+    DHChain,
     DHJoint,
     Link,
     Matrix3,
     Rotor,
-    SerialChain,
     diagonal_inertia,
 )
 
@@ -54,13 +54,13 @@ def thin_disc(izz: float) -> Matrix3:
     return diagonal_inertia(izz / 2, izz / 2, izz)
 
 
-def two_link_chain(params: TwoLinkParams) -> SerialChain:
+def two_link_dh_chain(params: TwoLinkParams) -> DHChain:
     """The seed's two-link arm (eq. 2.69): revolute joints about z, gravity along −y, frame i at
     the tip of link i, rotor 2 on link 1 at distance a1, the payload m_p at the tip of link 2."""
-    _check_modelled(params, _TWO_LINK_FIELDS, "two_link_chain")
+    _check_modelled(params, _TWO_LINK_FIELDS, "two_link_dh_chain")
     p = params
     link2 = Link(p.m_l2, (p.l2 - p.a2, 0.0, 0.0), rod_along_x(p.I_l2))
-    return SerialChain(
+    return DHChain(
         joints=(DHJoint("revolute", a=p.a1), DHJoint("revolute", a=p.a2)),
         links=(
             Link(p.m_l1, (p.l1 - p.a1, 0.0, 0.0), rod_along_x(p.I_l1)),
@@ -71,7 +71,7 @@ def two_link_chain(params: TwoLinkParams) -> SerialChain:
     )
 
 
-def scara_chain(params: ScaraParams) -> SerialChain:
+def scara_dh_chain(params: ScaraParams) -> DHChain:
     """The seed's SCARA (RRPR, no motors) of the closed form's parameters, e.g.
     ``params_from_geometry(REAL)`` or ``(WRONG)``.
 
@@ -83,10 +83,10 @@ def scara_chain(params: ScaraParams) -> SerialChain:
     the vertical moments I_i: links 1, 2 get rod tensors, the quill and the flange disc ones
     (any physical choice gives the same dynamics).
     """
-    _check_modelled(params, _SCARA_FIELDS, "scara_chain")
+    _check_modelled(params, _SCARA_FIELDS, "scara_dh_chain")
     p = params
     tip = Link(p.m4, (0.0, 0.0, p.z4 - p.z_p), thin_disc(p.I4))
-    return SerialChain(
+    return DHChain(
         joints=(
             DHJoint("revolute", a=p.a1),
             DHJoint("revolute", a=p.a2),

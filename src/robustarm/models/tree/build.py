@@ -1,5 +1,5 @@
 """Build :class:`~robustarm.models.tree.model.PinocchioModel` trees from a URDF file, a
-URDF string or a programmatic :class:`~robustarm.models.tree.chain.Chain`."""
+URDF string or a programmatic :class:`~robustarm.models.tree.chain.BodyChain`."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import pinocchio as pin
 
 from robustarm.models.bodies import Vector3
 from robustarm.models.friction import Friction
-from robustarm.models.tree.chain import Chain, ChainJoint
+from robustarm.models.tree.chain import BodyChain, ChainJoint
 from robustarm.models.tree.convert import se3, spatial_inertia
 from robustarm.models.tree.errors import RobotDescriptionError
 from robustarm.models.tree.model import PinocchioModel
@@ -106,8 +106,8 @@ def _joint_model(joint: ChainJoint) -> Any:
     return pin.JointModelPrismaticUnaligned(axis)
 
 
-def from_chain(chain: Chain, *, joint_friction: Friction | None = None) -> PinocchioModel:
-    """A tree from a serial :class:`Chain`; its frames are the joints, one body frame
+def from_chain(chain: BodyChain, *, joint_friction: Friction | None = None) -> PinocchioModel:
+    """A tree from a serial :class:`BodyChain`; its frames are the joints, one body frame
     ``"<joint>_link"`` per joint and ``"tip"`` (the tip frame)."""
     tree = pin.Model()
     tree.name = "chain"

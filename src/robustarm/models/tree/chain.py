@@ -3,7 +3,7 @@
 Joint i's frame is placed in joint i−1's frame (the world frame for i = 1) at q = 0; the joint
 then rotates about, or slides along, its ``axis`` expressed in its own frame. The bodies a joint
 carries (its link, and the rotor of the next joint's motor, §2.1.1) are fixed in its frame.
-:func:`robustarm.models.tree.build.from_chain` turns a :class:`Chain` into a model.
+:func:`robustarm.models.tree.build.from_chain` turns a :class:`BodyChain` into a model.
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ class ChainJoint:
 
 
 @dataclass(frozen=True)
-class Chain:
+class BodyChain:
     """A serial chain: joint i's parent is joint i−1.
 
     gravity : (3,) g_0 in the world frame [m/s²]; tip : placement of the frame ``"tip"`` in the

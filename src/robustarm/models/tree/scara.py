@@ -16,13 +16,13 @@ from robustarm.models.scara_geometry import (
     tip_placement,
 )
 from robustarm.models.tree.build import from_chain
-from robustarm.models.tree.chain import Chain, ChainJoint, JointKind
+from robustarm.models.tree.chain import BodyChain, ChainJoint, JointKind
 from robustarm.models.tree.model import PinocchioModel
 
 _KINDS: tuple[JointKind, ...] = ("revolute", "revolute", "prismatic", "revolute")
 
 
-def scara_chain(geometry: ScaraGeometry = REAL, *, g: float = 9.81) -> Chain:
+def scara_body_chain(geometry: ScaraGeometry = REAL, *, g: float = 9.81) -> BodyChain:
     """The RRPR chain: every joint axis along z, gravity g_0 = [0, 0, −g] [m/s²]."""
     joints = tuple(
         ChainJoint(name, kind, (0.0, 0.0, 1.0), placement, (body,))
@@ -30,11 +30,11 @@ def scara_chain(geometry: ScaraGeometry = REAL, *, g: float = 9.81) -> Chain:
             JOINT_NAMES, _KINDS, joint_placements(geometry), link_bodies(geometry), strict=True
         )
     )
-    return Chain(joints, gravity=(0.0, 0.0, -g), tip=tip_placement(geometry))
+    return BodyChain(joints, gravity=(0.0, 0.0, -g), tip=tip_placement(geometry))
 
 
 def scara_tree(
     geometry: ScaraGeometry = REAL, *, g: float = 9.81, joint_friction: Friction | None = None
 ) -> PinocchioModel:
     """The SCARA of ``geometry`` as a Pinocchio model (tip frame ``"tip"``)."""
-    return from_chain(scara_chain(geometry, g=g), joint_friction=joint_friction)
+    return from_chain(scara_body_chain(geometry, g=g), joint_friction=joint_friction)

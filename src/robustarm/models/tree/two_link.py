@@ -21,7 +21,7 @@ from robustarm.models.bodies import Placement, RigidBody, point_mass
 from robustarm.models.closed_form.two_link import TwoLinkParams
 from robustarm.models.friction import Friction
 from robustarm.models.tree.build import from_chain
-from robustarm.models.tree.chain import Chain, ChainJoint
+from robustarm.models.tree.chain import BodyChain, ChainJoint
 from robustarm.models.tree.model import PinocchioModel
 
 
@@ -39,8 +39,8 @@ def _rotor(mass: float, centre_x: float, inertia_z: float) -> RigidBody:
     )
 
 
-def two_link_chain(params: TwoLinkParams) -> Chain:
-    """The two-link arm as a :class:`Chain` (joints ``"joint1"``, ``"joint2"``)."""
+def two_link_body_chain(params: TwoLinkParams) -> BodyChain:
+    """The two-link arm as a :class:`BodyChain` (joints ``"joint1"``, ``"joint2"``)."""
     p = params
     joint1 = ChainJoint(
         "joint1",
@@ -57,11 +57,11 @@ def two_link_chain(params: TwoLinkParams) -> Chain:
         rotor_inertia=p.I_m2,
         gear_ratio=p.k_r2,
     )
-    return Chain((joint1, joint2), gravity=(0.0, -p.g, 0.0), tip=Placement((p.a2, 0.0, 0.0)))
+    return BodyChain((joint1, joint2), gravity=(0.0, -p.g, 0.0), tip=Placement((p.a2, 0.0, 0.0)))
 
 
 def two_link_tree(
     params: TwoLinkParams | None = None, *, joint_friction: Friction | None = None
 ) -> PinocchioModel:
     """The two-link arm of ``params`` (default: the seed's) as a Pinocchio model."""
-    return from_chain(two_link_chain(params or TwoLinkParams()), joint_friction=joint_friction)
+    return from_chain(two_link_body_chain(params or TwoLinkParams()), joint_friction=joint_friction)

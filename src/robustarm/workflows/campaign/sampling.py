@@ -16,7 +16,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from robustarm.config import ConfigError, ExperimentConfig, parse_section
+from robustarm.config import ConfigError, ExperimentConfig, parse_experiment
 from robustarm.models.robots import builtin_robots, load_robot
 from robustarm.workflows.campaign.overrides import apply
 from robustarm.workflows.campaign.resolved import Campaign, GridPoint
@@ -48,7 +48,7 @@ def sample_seed(campaign_seed: int, sample: int) -> int:
 
 def noise_seed(campaign_seed: int, sample: int, experiment_seed: int) -> int:
     """The sensors' seed of a run : an integer in [0, 2⁶³), from (campaign seed, sample, the
-    experiment's own simulation.seed), independent of :func:`sample_seed`'s stream."""
+    experiment's own simulation.noise_seed), independent of :func:`sample_seed`'s stream."""
     entropy = [campaign_seed, sample, experiment_seed, 1]  # the trailing 1: "noise"
     state = np.random.SeedSequence(entropy).generate_state(1, np.uint64)
     return int(state[0] >> np.uint64(1))
@@ -61,7 +61,7 @@ def draws(seed: int, n: int) -> np.ndarray:
 
 def _parse(table: dict[str, Any], where: str) -> ExperimentConfig:
     try:
-        config: ExperimentConfig = parse_section(ExperimentConfig, table)
+        config: ExperimentConfig = parse_experiment(table)
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None
     return config
@@ -182,11 +182,11 @@ def run_spec(campaign: Campaign, index: int) -> RunSpec:
         point, campaign.controller_model, u, f"run {index} ({point.label}, sample {sample})"
     )
     # The sensors' noise (docs/conditions.md) gets a seed of its own from the campaign seed,
-    # the sample and the experiment's simulation.seed: sample j reads the same noise in every
-    # variant (as it is the same arm in every variant), a grid over simulation.seed changes the
-    # noise, and the noise is a stream apart from the parameter draws.
-    noise = noise_seed(campaign.seed, sample, config.simulation.seed)
+    # the sample and the experiment's simulation.noise_seed: sample j reads the same noise in
+    # every variant (as it is the same arm in every variant), a grid over simulation.noise_seed
+    # changes the noise, and the noise is a stream apart from the parameter draws.
+    noise = noise_seed(campaign.seed, sample, config.simulation.noise_seed)
     config = dataclasses.replace(
-        config, simulation=dataclasses.replace(config.simulation, seed=noise)
+        config, simulation=dataclasses.replace(config.simulation, noise_seed=noise)
     )
     return RunSpec(index, point, sample, seed, sampled, config)

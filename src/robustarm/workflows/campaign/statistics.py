@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyarrow as pa  # type: ignore[import-untyped]
 
-from robustarm.config import ExperimentConfig, parse_section
+from robustarm.config import ExperimentConfig, parse_experiment
 from robustarm.workflows.campaign.resolved import Campaign
 from robustarm.workflows.campaign.sampling import nominal
 
@@ -142,7 +142,7 @@ def run_levels(table: pa.Table, campaign: Campaign) -> Levels | None:
     points = column(table, "point").astype(int)
     nominals = np.full((len(campaign.points), len(targets)), np.nan)
     for p in campaign.points:
-        config: ExperimentConfig = parse_section(ExperimentConfig, p.table)
+        config: ExperimentConfig = parse_experiment(p.table)
         for j, target in enumerate(targets):
             value = nominal(config, target)
             nominals[p.index, j] = value if value else np.nan

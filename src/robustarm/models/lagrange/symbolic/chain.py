@@ -1,6 +1,6 @@
 """A serial chain with symbolic parameters, and its kinematics in sympy (eq. 2.20–2.31).
 
-The same description as :class:`robustarm.models.lagrange.serial_chain.SerialChain` (standard DH
+The same description as :class:`robustarm.models.lagrange.dh_chain.DHChain` (standard DH
 frames
 at the far end of each link, rotor i on link i − 1 at the origin of frame i − 1 spinning about
 z_{i−1}), with every number a sympy expression, so a robot can say "the centre of mass is at
@@ -14,7 +14,7 @@ from functools import cached_property
 
 import sympy as sp  # type: ignore[import-untyped]
 
-from robustarm.models.lagrange.serial_chain import JointKind
+from robustarm.models.lagrange.dh_chain import JointKind
 from robustarm.models.lagrange.symbolic.trig import JointVariables
 
 ZERO = sp.Integer(0)
@@ -43,7 +43,7 @@ class SymLink:
 @dataclass(frozen=True)
 class SymRotor:
     """Rotor mass, axial moment I_m, gear ratio k_r and transverse moment (see
-    :class:`robustarm.models.lagrange.serial_chain.Rotor`)."""
+    :class:`robustarm.models.lagrange.dh_chain.Rotor`)."""
 
     mass: sp.Expr = ZERO
     inertia: sp.Expr = ZERO

@@ -91,7 +91,7 @@ class SymbolicRegressor:
     full_size: int
 
 
-def standard_parameters(chain: SymbolicChain) -> list[sp.Expr]:
+def standard_parameter_symbols(chain: SymbolicChain) -> list[sp.Expr]:
     """π (11 n entries) of eq. 2.64 in the physical parameters (eq. 2.56–2.61)."""
     out: list[sp.Expr] = []
     for i, link in enumerate(chain.links):
@@ -143,7 +143,7 @@ def derive_regressor(chain: SymbolicChain) -> SymbolicRegressor:
         dt += sum(sp.diff(p_k, dqj) * ddqj for dqj, ddqj in zip(chain.dq, chain.ddq, strict=True))
         tau.append(dt - v.diff(L, k))
     Y_full = chain.reduce(sp.Matrix(tau).jacobian(symbols))
-    pi_full = standard_parameters(chain)
+    pi_full = standard_parameter_symbols(chain)
     keep = [
         j
         for j in range(len(symbols))

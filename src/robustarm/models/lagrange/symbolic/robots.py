@@ -1,5 +1,5 @@
 """Two robots with motors, with symbolic parameters: the seed's two-link arm
-(:func:`robustarm.models.lagrange.robots.two_link_chain`) and the SCARA with motors
+(:func:`robustarm.models.lagrange.robots.two_link_dh_chain`) and the SCARA with motors
 (:mod:`robustarm.models.lagrange.motor_scara`).
 
 Each symbol is named after the field of the numeric parameter set it stands for

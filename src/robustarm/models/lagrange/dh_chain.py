@@ -160,7 +160,7 @@ class Rotor:
 
 
 @dataclass(frozen=True)
-class SerialChain:
+class DHChain:
     """A serial manipulator: joints[i], links[i] and rotors[i] belong to joint / link i + 1.
 
     rotors : () for a chain without motors, else one :class:`Rotor` per joint;
