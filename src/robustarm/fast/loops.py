@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import inspect
 from pathlib import Path
+from types import FunctionType
 from typing import Any
 
 import numba
@@ -158,7 +159,11 @@ def _make_run_one(law: int, stamp: int) -> Any:
     return run_one
 
 
-def _make_run_batch(run_one: Any, model_class: type, plant_class: type, stamp: int) -> Any:
+# The single loop a batch loop calls: a global of each batch loop (see batch_loop), never set here.
+run_one: Any = None
+
+
+def _make_run_batch(law: int, model_class: type, plant_class: type, stamp: int) -> Any:
     def run_batch(
         model_theta: Any,
         model_fv: Any,
@@ -193,7 +198,7 @@ def _make_run_batch(run_one: Any, model_class: type, plant_class: type, stamp: i
         work: Any,
     ) -> None:
         """The single loop for every b of a batch (axis 0 of the per-run arrays), in parallel."""
-        _ = stamp
+        _ = law, stamp
         for b in prange(x.shape[0]):
             model = model_class(model_theta[b], model_fv, model_fs)
             plant = plant_class(plant_theta[b], plant_fv, plant_fs)
@@ -240,9 +245,19 @@ def single_loop(law: int, model_class: type, plant_class: type) -> Any:
 @functools.cache
 def batch_loop(law: int, model_class: type, plant_class: type) -> Any:
     """:func:`single_loop` over a batch in parallel, per run model and plant parameters."""
-    run_one = single_loop(law, model_class, plant_class)
     stamp = compiled.fingerprint(loop_files(law, model_class, plant_class))
-    run_batch = _make_run_batch(run_one, model_class, plant_class, stamp)
+    made = _make_run_batch(law, model_class, plant_class, stamp)
+    # numba keys a cached closure by its cells' pickled contents, and a dispatcher pickles with
+    # a fresh id in every process: closing over the single loop missed the cache every time
+    # (each campaign worker recompiled its batch loop). The single loop is a global instead.
+    run_batch = FunctionType(
+        made.__code__,
+        {**made.__globals__, "run_one": single_loop(law, model_class, plant_class)},
+        made.__name__,
+        made.__defaults__,
+        made.__closure__,
+    )
+    run_batch.__qualname__ = made.__qualname__
     return numba.njit(cache=True, parallel=True, **OPTIONS)(run_batch)
 
 

@@ -264,3 +264,11 @@ base = "seed_ct_uncertain"
     assert "diverged" in result.text.splitlines()[-1]
     # The worst run (the diverged one) is re-simulated with its full series.
     assert "divergence_bound = 0.5" in (out / "summary" / "worst_run" / "config.toml").read_text()
+
+
+def test_the_loops_are_compiled_once_per_variant_before_the_workers_start(tmp_path) -> None:
+    from robustarm.workflows.campaign.worker import compile_loops
+
+    campaign = load_campaign(write(tmp_path, CAMPAIGN.format(t_final=0.05)))
+    assert {p.variant for p in campaign.points} == {"ct", "online"}
+    assert compile_loops(campaign) == 2  # one short run of each variant, not one per point

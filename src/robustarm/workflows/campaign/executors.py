@@ -19,7 +19,7 @@ from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, ClassVar, Protocol
 
 from robustarm.config import ConfigError
 from robustarm.workflows.campaign.resolved import Campaign
@@ -43,6 +43,9 @@ OnFailed = Callable[[Chunk, int, str], None]
 class Executor(Protocol):
     """Runs chunks somewhere; see the module docstring. ``check()`` raises ConfigError where
     the chunks could not run (an unreachable cluster), before anything is created."""
+
+    # An executor whose workers read this machine's compiled-code cache says so with a
+    # ``same_machine = True`` class attribute: the campaign then compiles once, first.
 
     def check(self) -> None: ...
 
@@ -97,6 +100,7 @@ class LocalExecutor:
     """
 
     workers: int | None = None
+    same_machine: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         if self.workers is not None and self.workers < 1:
@@ -194,6 +198,7 @@ class DaskExecutor:
 
     address: str
     timeout: float = 30.0  # [s] to connect to the scheduler
+    same_machine: ClassVar[bool] = False  # its workers compile for their own machines
 
     def __post_init__(self) -> None:
         match = ADDRESS.fullmatch(self.address.strip()) if isinstance(self.address, str) else None

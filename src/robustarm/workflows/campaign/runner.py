@@ -8,6 +8,7 @@ and in failures.json; the other chunks' results stand, and ``resume=True`` retri
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -18,7 +19,7 @@ from tqdm import tqdm
 from robustarm.workflows.campaign import storage
 from robustarm.workflows.campaign.executors import Executor, LocalExecutor
 from robustarm.workflows.campaign.resolved import Campaign
-from robustarm.workflows.campaign.worker import Chunk, Row, run_chunk
+from robustarm.workflows.campaign.worker import Chunk, Row, compile_loops, run_chunk
 
 RETRIES = 2  # more attempts for a chunk that raised or lost its worker
 
@@ -108,6 +109,12 @@ def run_campaign(
             )
 
         if len(done) < campaign.n_runs:
+            if getattr(executor, "same_machine", False):
+                bar.set_postfix_str("compiling")
+                # A run that fails here fails again in its chunk, where it is reported.
+                with contextlib.suppress(Exception):
+                    compile_loops(campaign)
+                bar.set_postfix_str("")
             executor.run(
                 run_chunk,
                 campaign,

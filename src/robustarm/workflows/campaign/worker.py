@@ -6,6 +6,7 @@ the chunk's runs as compiled batches where it can (:mod:`robustarm.workflows.cam
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from typing import Any
 
@@ -55,6 +56,25 @@ def identity(spec: RunSpec) -> Row:
         **dict(spec.point.columns),
         **dict(spec.sampled),
     }
+
+
+def compile_loops(campaign: Campaign) -> int:
+    """Compile, here and once, the compiled loops the campaign's workers will load: the first
+    run of each variant, two samples long. Returns how many runs that took.
+
+    Workers on this machine read numba's disk cache; without this, each of N workers compiled
+    the same loop at the same time on a cold cache (N times the CPU and the memory).
+    """
+    firsts: dict[str, int] = {}
+    for point in campaign.points:
+        firsts.setdefault(point.variant, point.index * campaign.samples)
+    configs = []
+    for index in firsts.values():
+        config = run_spec(campaign, index).config
+        sim = dataclasses.replace(config.simulation, t_final=2 * config.simulation.dt_control)
+        configs.append(dataclasses.replace(config, simulation=sim))
+    simulate_chunk(configs)
+    return len(configs)
 
 
 def run_chunk(campaign: Campaign, runs: Chunk) -> list[Row]:
