@@ -65,8 +65,8 @@ class ControllerEntry:
 @dataclass(frozen=True)
 class ComputedTorqueConfig:
     type: Literal["computed_torque"]
-    Kp: Matrix
-    Kd: Matrix
+    Kp: Matrix  # K_P of eq. 3.9 [1/s²]: a diagonal (n,) or a matrix (n, n)
+    Kd: Matrix  # K_D of eq. 3.9 [1/s]: a diagonal (n,) or a matrix (n, n)
 
 
 def _computed_torque(c: ComputedTorqueConfig, model: Model) -> Controller:
@@ -79,7 +79,7 @@ def _computed_torque(c: ComputedTorqueConfig, model: Model) -> Controller:
 @dataclass(frozen=True)
 class FixedRhoConfig:
     type: Literal["fixed"]
-    value: float
+    value: float  # ρ, the robust term's magnitude (eq. 3.26) [rad/s²]
 
 
 @dataclass(frozen=True)
@@ -87,10 +87,10 @@ class BoundRhoConfig:
     """ρ of eq. 3.34 from the bounds α, Q_M, Φ, B_M."""
 
     type: Literal["bound"]
-    alpha: float
-    Q_M: float
-    Phi: float
-    B_M: float
+    alpha: float  # α of eq. 3.30, the bound on ‖I − B⁻¹B̂‖, 0 ≤ α < 1 [1]
+    Q_M: float  # the bound on ‖q̈_d‖ (eq. 3.29) [rad/s²]
+    Phi: float  # Φ, the bound on ‖ñ‖ (eq. 3.31) [N·m]
+    B_M: float  # the bound on ‖B⁻¹‖ (eq. 3.32) [1/(kg·m²)]
 
 
 @dataclass(frozen=True)
@@ -103,11 +103,11 @@ class AdaptiveRhoConfig:
     """
 
     type: Literal["adaptive"]
-    rate: float
-    rho0: float = 0.0
-    dead_zone: float = 0.0
-    vdot_threshold: float = 0.0
-    leakage: float = 0.0
+    rate: float  # K of ρ̇ = K while V̇ > 0 [rad/s³]
+    rho0: float = 0.0  # ρ(0) [rad/s²]
+    dead_zone: float = 0.0  # adapt only while ‖z‖ >= dead_zone (‖z‖'s unit)
+    vdot_threshold: float = 0.0  # adapt only while V̇ > vdot_threshold (V̇'s unit)
+    leakage: float = 0.0  # σ of ρ̇ = K·[adapt] − σ(ρ − rho0) [1/s]
     rho_max: float | None = None  # a TOML float must be finite, so "no bound" is no key
 
 
@@ -119,11 +119,12 @@ class RobustConfig:
     """The robust unit-vector law of §3.2; P defaults to the identity."""
 
     type: Literal["robust"]
-    Kp: Matrix
-    Kd: Matrix
-    rho: RhoConfig
-    P: tuple[tuple[float, ...], ...] | None = None
-    epsilon: float = 0.0
+    Kp: Matrix  # K_P [1/s²]: a diagonal (n,) or a matrix (n, n)
+    Kd: Matrix  # K_D [1/s]: a diagonal (n,) or a matrix (n, n)
+    rho: RhoConfig  # how ρ is chosen: fixed, from the bounds (eq. 3.34) or online
+    P: tuple[tuple[float, ...], ...] | None = None  # (2n, 2n) of eq. 3.24; omitted: identity
+    epsilon: float = 0.0  # the boundary layer ε of eq. 3.41 (‖z‖'s unit; 0: the unit vector)
+    # where V̇ comes from: the plant's q̈, a difference of V, or a filtered difference
     vdot_source: Literal["plant_acceleration", "difference", "filtered_difference"] = (
         "plant_acceleration"
     )
@@ -172,7 +173,7 @@ class ConstantGainConfig:
     """A constant gain (linear PD+): a diagonal or a full symmetric matrix."""
 
     type: Literal["constant"]
-    matrix: Matrix
+    matrix: Matrix  # a diagonal (n,) or a symmetric matrix (n, n) [N·m/rad or N·m·s/rad]
 
 
 @dataclass(frozen=True)
@@ -180,9 +181,9 @@ class NonlinearKpConfig:
     """K_p,ii = k_i / (c_i + |q̃_i|) (eq. 3.98), plus constant off-diagonal terms (eq. 3.54)."""
 
     type: Literal["nonlinear"]
-    k: tuple[float, ...] = (194.2, 74.3)
-    c: tuple[float, ...] = (0.2, 0.2)
-    off_diagonal: tuple[tuple[float, ...], ...] | None = None
+    k: tuple[float, ...] = (194.2, 74.3)  # (n,) k_i [N·m]
+    c: tuple[float, ...] = (0.2, 0.2)  # (n,) c_i [rad]
+    off_diagonal: tuple[tuple[float, ...], ...] | None = None  # (n, n) [N·m/rad]; omitted: 0
 
 
 @dataclass(frozen=True)
@@ -190,9 +191,9 @@ class NonlinearKdConfig:
     """K_d,ii = h_i / ((r_i + |q̃_i|)(1 + s_i |q̃̇_i|)) (eq. 3.99)."""
 
     type: Literal["nonlinear"]
-    h: tuple[float, ...] = (74.4, 7.6)
-    r: tuple[float, ...] = (0.5, 0.1)
-    s: tuple[float, ...] = (0.07, 0.07)
+    h: tuple[float, ...] = (74.4, 7.6)  # (n,) h_i [N·m·s]
+    r: tuple[float, ...] = (0.5, 0.1)  # (n,) r_i [rad]
+    s: tuple[float, ...] = (0.07, 0.07)  # (n,) s_i [s/rad]
 
 
 @dataclass(frozen=True)
@@ -200,9 +201,11 @@ class PDPlusConfig:
     """The PD+ law of §3.3; the seed's nonlinear gains (eq. 3.98–3.99) by default."""
 
     type: Literal["pd_plus"]
+    # K_p(q̃): the seed's nonlinear gain (eq. 3.98) or a constant matrix
     Kp: NonlinearKpConfig | ConstantGainConfig = field(
         default_factory=lambda: NonlinearKpConfig(type="nonlinear")
     )
+    # K_d(q̃, q̃̇): the seed's nonlinear gain (eq. 3.99) or a constant matrix
     Kd: NonlinearKdConfig | ConstantGainConfig = field(
         default_factory=lambda: NonlinearKdConfig(type="nonlinear")
     )
@@ -231,8 +234,8 @@ class PDGravityConfig:
     """PD with gravity compensation, u = K_P q̃ + K_D q̃̇ + ĝ(q) (a baseline)."""
 
     type: Literal["pd_gravity"]
-    Kp: Matrix
-    Kd: Matrix
+    Kp: Matrix  # K_P [N·m/rad]: a diagonal (n,) or a matrix (n, n)
+    Kd: Matrix  # K_D [N·m·s/rad]: a diagonal (n,) or a matrix (n, n)
 
 
 def _pd_gravity(c: PDGravityConfig, model: Model) -> Controller:
@@ -244,10 +247,10 @@ class SlidingModeConfig:
     """Slotine's sliding mode with a saturation layer: s = q̃̇ + Λq̃, switching gains k, widths φ."""
 
     type: Literal["sliding_mode"]
-    Lambda: tuple[float, ...]
-    Kd: Matrix
-    k: tuple[float, ...]
-    phi: tuple[float, ...]
+    Lambda: tuple[float, ...]  # (n,) Λ of s = q̃̇ + Λq̃ [1/s]
+    Kd: Matrix  # the gain on s [N·m·s/rad]: a diagonal (n,) or a matrix (n, n)
+    k: tuple[float, ...]  # (n,) switching gains [N·m]
+    phi: tuple[float, ...]  # (n,) saturation-layer widths φ [rad/s]
 
 
 def _sliding_mode(c: SlidingModeConfig, model: Model) -> Controller:
@@ -262,10 +265,10 @@ class SlotineLiConfig:
     torque_limit : the drives' limits [N·m] it knows, for anti-windup (default none)."""
 
     type: Literal["slotine_li"]
-    Lambda: tuple[float, ...]
-    Kd: Matrix
-    Gamma: tuple[float, ...]
-    torque_limit: tuple[float, ...] = ()
+    Lambda: tuple[float, ...]  # (n,) Λ of s = q̃̇ + Λq̃ [1/s]
+    Kd: Matrix  # the gain on s [N·m·s/rad]: a diagonal (n,) or a matrix (n, n)
+    Gamma: tuple[float, ...]  # one adaptation gain per parameter of the model's regressor
+    torque_limit: tuple[float, ...] = ()  # (n,) the drives' limits [N·m], for anti-windup
 
 
 def _slotine_li(c: SlotineLiConfig, model: Model) -> Controller:
@@ -280,9 +283,9 @@ class PIDGravityConfig:
     Ki may be zero (then it is PD with gravity compensation)."""
 
     type: Literal["pid_gravity"]
-    Kp: Matrix
-    Ki: Matrix
-    Kd: Matrix
+    Kp: Matrix  # K_P [N·m/rad]: a diagonal (n,) or a matrix (n, n)
+    Ki: Matrix  # K_I [N·m/(rad·s)]; zero: PD with gravity compensation
+    Kd: Matrix  # K_D [N·m·s/rad]: a diagonal (n,) or a matrix (n, n)
 
 
 def _pid_gravity(c: PIDGravityConfig, model: Model) -> Controller:

@@ -38,8 +38,8 @@ from robustarm.hardware import Actuators, Disturbance
 class FrictionConfig:
     """Joint friction of eq. 2.48: viscous F_v [N·m·s/rad] and Coulomb F_s [N·m], per joint."""
 
-    viscous: tuple[float, ...] = ()
-    coulomb: tuple[float, ...] = ()
+    viscous: tuple[float, ...] = ()  # (n,) F_v [N·m·s/rad]
+    coulomb: tuple[float, ...] = ()  # (n,) F_s [N·m]
 
 
 @dataclass(frozen=True)
@@ -47,8 +47,9 @@ class BodyConfig:
     """A rigid body fixed in a joint's frame: mass [kg], centre of mass [m], inertia about the
     centre of mass [kg·m²] (3 values for a diagonal tensor, or a 3×3 matrix)."""
 
-    mass: float
-    com: tuple[float, ...] = (0.0, 0.0, 0.0)
+    mass: float  # [kg]
+    com: tuple[float, ...] = (0.0, 0.0, 0.0)  # the centre of mass in the joint's frame [m]
+    # about the centre of mass [kg·m²]: 3 values (a diagonal tensor) or a 3×3 matrix
     inertia: tuple[float, ...] | tuple[tuple[float, ...], ...] = (0.0, 0.0, 0.0)
 
 
@@ -57,14 +58,14 @@ class ChainJointConfig:
     """One joint of a programmatic chain: its frame at q = 0 in the parent's (xyz [m], URDF
     roll-pitch-yaw [rad]), axis, bodies, and its motor (rotor inertia [kg·m²], gear ratio)."""
 
-    name: str
-    kind: Literal["revolute", "prismatic"] = "revolute"
-    axis: tuple[float, ...] = (0.0, 0.0, 1.0)
-    xyz: tuple[float, ...] = (0.0, 0.0, 0.0)
-    rpy: tuple[float, ...] = (0.0, 0.0, 0.0)
-    bodies: tuple[BodyConfig, ...] = ()
-    rotor_inertia: float = 0.0
-    gear_ratio: float = 0.0
+    name: str  # the joint's name (targets of [[model.changes]])
+    kind: Literal["revolute", "prismatic"] = "revolute"  # q in rad or in m
+    axis: tuple[float, ...] = (0.0, 0.0, 1.0)  # the joint's axis in its frame (a unit vector)
+    xyz: tuple[float, ...] = (0.0, 0.0, 0.0)  # the frame's origin in the parent's [m]
+    rpy: tuple[float, ...] = (0.0, 0.0, 0.0)  # the frame's URDF roll-pitch-yaw [rad]
+    bodies: tuple[BodyConfig, ...] = ()  # the rigid bodies fixed in this joint's frame
+    rotor_inertia: float = 0.0  # the motor's rotor inertia I_m [kg·m²]
+    gear_ratio: float = 0.0  # k_r: the armature is k_r² I_m (0: no motor)
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,7 @@ class ChainConfig:
     gravity : g_0 [m/s²]; tip_xyz : the tip frame in the last joint's frame [m] (payloads).
     """
 
-    joints: tuple[ChainJointConfig, ...]
+    joints: tuple[ChainJointConfig, ...]  # base to tip, each in its parent's frame
     gravity: tuple[float, ...] = (0.0, 0.0, -9.81)
     tip_xyz: tuple[float, ...] = (0.0, 0.0, 0.0)
 
@@ -85,8 +86,8 @@ class PayloadChangeConfig:
     [kg] at the tip instead of plant.payload (the new total, not an increment). The switch is
     at the first sample t_k >= time; the controller's model keeps the payload it had."""
 
-    time: float
-    payload: float
+    time: float  # when the grasp happens [s]
+    payload: float  # the new total payload at the tip [kg]
 
 
 @dataclass(frozen=True)
@@ -105,10 +106,10 @@ class PlantConfig:
     robot: str = "two_link"
     urdf: str | None = None
     chain: ChainConfig | None = None
-    locked_joints: tuple[str, ...] = ()
-    tip_frame: str = ""
+    locked_joints: tuple[str, ...] = ()  # URDF joints held at zero (e.g. a gripper's fingers)
+    tip_frame: str = ""  # the URDF frame that carries the payload (default: the last link's)
     params: dict[str, float] = field(default_factory=dict)
-    friction: FrictionConfig = field(default_factory=FrictionConfig)
+    friction: FrictionConfig = field(default_factory=FrictionConfig)  # the plant's, eq. 2.48
     payload: float = 0.0
     payload_change: PayloadChangeConfig | None = None
 
@@ -121,9 +122,10 @@ class TreeChangeConfig:
     (a joint's placement) or frame_xyz [m] (a frame's, with target a frame name)."""
 
     target: str
+    # mass (kg), com (m), inertia (kg·m²), armature (kg·m²), joint_xyz (m) or frame_xyz (m)
     quantity: Literal["mass", "com", "inertia", "armature", "joint_xyz", "frame_xyz"]
-    operation: Literal["scale", "offset", "replace"]
-    value: float | tuple[float, ...] | tuple[tuple[float, ...], ...]
+    operation: Literal["scale", "offset", "replace"]  # new = old·value, old + value, value
+    value: float | tuple[float, ...] | tuple[tuple[float, ...], ...]  # in the quantity's unit
 
 
 @dataclass(frozen=True)
@@ -143,6 +145,7 @@ class ModelConfig:
     starts from, its keys here overriding the file's.
     """
 
+    # the closed-form parameters that differ from the plant's, each in its unit (a1 in m, ...)
     params: dict[str, float] = field(default_factory=dict)
     com: Literal["lengths_only", "midpoint"] = "lengths_only"
     friction: FrictionConfig = field(default_factory=FrictionConfig)
@@ -157,9 +160,9 @@ class RaisedCosineConfig:
     """q_d = start + amplitude (1 − cos(omega t)); the seed's references (§3.2.2)."""
 
     type: Literal["raised_cosine"]
-    start: tuple[float, ...]
-    amplitude: tuple[float, ...]
-    omega: tuple[float, ...]
+    start: tuple[float, ...]  # (n,) q_d(0) [rad or m]
+    amplitude: tuple[float, ...]  # (n,) [rad or m]
+    omega: tuple[float, ...]  # (n,) [rad/s]
 
 
 @dataclass(frozen=True)
@@ -167,10 +170,10 @@ class SinusoidConfig:
     """q_d = offset + amplitude cos(omega t + phase) [rad, rad/s]."""
 
     type: Literal["sinusoid"]
-    offset: tuple[float, ...]
-    amplitude: tuple[float, ...]
-    omega: tuple[float, ...]
-    phase: tuple[float, ...] | None = None
+    offset: tuple[float, ...]  # (n,) [rad or m]
+    amplitude: tuple[float, ...]  # (n,) [rad or m]
+    omega: tuple[float, ...]  # (n,) [rad/s]
+    phase: tuple[float, ...] | None = None  # (n,) [rad]; omitted: zeros
 
 
 @dataclass(frozen=True)
@@ -178,8 +181,8 @@ class QuinticConfig:
     """Rest-to-rest quintic segments through ``points`` at ``times`` [s]."""
 
     type: Literal["quintic"]
-    times: tuple[float, ...]
-    points: tuple[tuple[float, ...], ...]
+    times: tuple[float, ...]  # (K,) increasing [s]
+    points: tuple[tuple[float, ...], ...]  # (K, n) the positions at those times [rad or m]
 
 
 @dataclass(frozen=True)
@@ -187,7 +190,7 @@ class HoldConfig:
     """A constant set point."""
 
     type: Literal["hold"]
-    position: tuple[float, ...]
+    position: tuple[float, ...]  # (n,) [rad or m]
 
 
 @dataclass(frozen=True)
@@ -195,10 +198,10 @@ class FourierConfig:
     """q_i = offset_i + Σ_l sine_il sin(l ω t) + cosine_il cos(l ω t) (``robustarm excite``)."""
 
     type: Literal["fourier"]
-    omega: float
-    offset: tuple[float, ...]
-    sine: tuple[tuple[float, ...], ...]
-    cosine: tuple[tuple[float, ...], ...]
+    omega: float  # the fundamental ω [rad/s]
+    offset: tuple[float, ...]  # (n,) [rad or m]
+    sine: tuple[tuple[float, ...], ...]  # (n, L) coefficients of sin(l ω t) [rad or m]
+    cosine: tuple[tuple[float, ...], ...]  # (n, L) coefficients of cos(l ω t) [rad or m]
 
 
 TrajectoryConfig = RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldConfig | FourierConfig
@@ -208,12 +211,12 @@ TrajectoryConfig = RaisedCosineConfig | SinusoidConfig | QuinticConfig | HoldCon
 class SimulationConfig:
     """Sampled-data loop settings, SI units. q0, dq0 default to zeros."""
 
-    t_final: float = 10.0
-    dt_control: float = 1e-3
-    substeps: int = 1
-    q0: tuple[float, ...] | None = None
-    dq0: tuple[float, ...] | None = None
-    divergence_bound: float = 1e6
+    t_final: float = 10.0  # the run's length [s]
+    dt_control: float = 1e-3  # T_s, the controller's sample period [s]
+    substeps: int = 1  # RK4 steps of the plant per sample period
+    q0: tuple[float, ...] | None = None  # (n,) the initial position [rad or m]; omitted: zeros
+    dq0: tuple[float, ...] | None = None  # (n,) the initial velocity [rad/s or m/s]; omitted: 0
+    divergence_bound: float = 1e6  # a run stops, flagged diverged, when max |x| exceeds this
     delay_samples: int = 0  # 1: the torque computed at t_k is applied over [t_{k+1}, t_{k+2})
     seed: int = 0  # the seed of the sensors' noise (numpy.random.default_rng)
 
@@ -243,10 +246,10 @@ class AnalysisConfig:
     velocity_range : |q̇_i| [rad/s] over which Φ = sup ‖ñ‖ is taken (eq. 3.31).
     """
 
-    grid_points: int = 73
-    error_range: float = 0.5
-    error_rate_range: float = 5.0
-    velocity_range: float = 5.0
+    grid_points: int = 73  # grid points per revolute joint over [−π, π)
+    error_range: float = 0.5  # |q̃_i| [rad] for the PD+ gains' extremes
+    error_rate_range: float = 5.0  # |q̃̇_i| [rad/s] for the PD+ gains' extremes
+    velocity_range: float = 5.0  # |q̇_i| [rad/s] over which Φ is taken (eq. 3.31)
 
 
 @dataclass(frozen=True)
@@ -254,18 +257,18 @@ class ExperimentConfig:
     """One closed-loop experiment: plant, controller's model, trajectory, controller, loop;
     optionally sensors, actuators and a disturbance (absent: ideal)."""
 
-    trajectory: TrajectoryConfig
-    controller: ControllerConfig
-    name: str = "experiment"
-    notes: str = ""
-    plant: PlantConfig = field(default_factory=PlantConfig)
-    model: ModelConfig = field(default_factory=ModelConfig)
-    simulation: SimulationConfig = field(default_factory=SimulationConfig)
-    analysis: AnalysisConfig = field(default_factory=AnalysisConfig)
-    sensors: SensorsConfig | None = None
+    trajectory: TrajectoryConfig  # the reference q_d(t), chosen by its type
+    controller: ControllerConfig  # the control law, chosen by its type
+    name: str = "experiment"  # names the run in titles and tables
+    notes: str = ""  # free text, copied into the figure notes
+    plant: PlantConfig = field(default_factory=PlantConfig)  # the true arm
+    model: ModelConfig = field(default_factory=ModelConfig)  # the controller's model
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)  # the loop
+    analysis: AnalysisConfig = field(default_factory=AnalysisConfig)  # robustarm info's ranges
+    sensors: SensorsConfig | None = None  # what the controller reads (absent: the exact state)
     # The domain classes are the schema where a table is exactly their fields (one definition).
-    actuators: Actuators | None = None
-    disturbance: Disturbance | None = None
+    actuators: Actuators | None = None  # torque and rate limits (absent: none)
+    disturbance: Disturbance | None = None  # an external torque (absent: none)
 
 
 __all__ = [

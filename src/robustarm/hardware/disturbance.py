@@ -27,12 +27,12 @@ class Disturbance:
     t = 0; step : (n,) [N·m] switched on at ``step_time`` [s].
     """
 
-    constant: tuple[float, ...] = ()
-    amplitude: tuple[float, ...] = ()
-    omega: tuple[float, ...] = ()
-    phase: tuple[float, ...] = ()
-    step: tuple[float, ...] = ()
-    step_time: float = 0.0
+    constant: tuple[float, ...] = ()  # (n,) a constant torque [N·m]
+    amplitude: tuple[float, ...] = ()  # (n,) the sinusoid's amplitude [N·m]
+    omega: tuple[float, ...] = ()  # (n,) the sinusoid's frequency [rad/s]
+    phase: tuple[float, ...] = ()  # (n,) the sinusoid's phase [rad] (default 0)
+    step: tuple[float, ...] = ()  # (n,) a step [N·m] switched on at step_time
+    step_time: float = 0.0  # when the step starts [s]
 
     def __post_init__(self) -> None:
         for name in _LISTS:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from tqdm import tqdm
@@ -20,6 +20,9 @@ from robustarm.output.report import write_index, write_report
 from robustarm.result import Result
 from robustarm.workflows.run import describe, lyapunov_of, run_experiment, write_run
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 
 def _simulate_once(
     name: str, runs: dict[str, tuple[Experiment, Result]]
@@ -31,6 +34,32 @@ def _simulate_once(
     return runs[name]
 
 
+Made = list[tuple[str, Experiment, Result]]  # (label, experiment, result) per run of a figure
+
+
+def draw_figure(
+    name: str, runs: dict[str, tuple[Experiment, Result]] | None = None
+) -> tuple[Figure, Made]:
+    """The seed's figure ``name`` (``robustarm reproduce --list``) as robustarm draws it, and the
+    runs behind it; ``runs`` caches simulated experiments between figures. The documentation
+    site draws its figures with this too."""
+    runs = {} if runs is None else runs
+    spec = FIGURES[name]
+    made = [(label, *_simulate_once(experiment, runs)) for label, experiment in spec.runs]
+    notes = " | ".join(
+        (f"{label}: " if label else "") + describe(experiment) for label, experiment, _ in made
+    )
+    Q = next((lyapunov_of(e) for _, e, _ in made if lyapunov_of(e) is not None), None)
+    fig = figure(
+        spec.plot,
+        [(label, result) for label, _, result in made],
+        title=spec.caption,
+        notes=notes,
+        Q=Q,
+    )
+    return fig, made
+
+
 def reproduce(names: Sequence[str], out: Path, *, force: bool = False) -> list[dict[str, Any]]:
     """Make the named figures under ``out``; each experiment is simulated once and shared."""
     prepare_output_root(out, force=force)  # refuses a foreign folder before anything is simulated
@@ -38,20 +67,8 @@ def reproduce(names: Sequence[str], out: Path, *, force: bool = False) -> list[d
     rows = []
     for name in tqdm(names, desc="figures", unit="figure", disable=None):
         spec = FIGURES[name]
-        made = [(label, *_simulate_once(experiment, runs)) for label, experiment in spec.runs]
+        fig, made = draw_figure(name, runs)
         with atomic_folder(out / name, force=force) as folder:
-            notes = " | ".join(
-                (f"{label}: " if label else "") + describe(experiment)
-                for label, experiment, _ in made
-            )
-            Q = next((lyapunov_of(e) for _, e, _ in made if lyapunov_of(e) is not None), None)
-            fig = figure(
-                spec.plot,
-                [(label, result) for label, _, result in made],
-                title=spec.caption,
-                notes=notes,
-                Q=Q,
-            )
             fig.savefig(folder / f"{name}.png", dpi=110)
             lines = [f"# {spec.caption}", "", f"Made by `robustarm reproduce {name}`."]
             for label, experiment, result in made:

@@ -26,10 +26,10 @@ class UniformDistribution:
     """value = low + (high − low) · u, in the target's units (e.g. a payload range [kg])."""
 
     type: Literal["uniform"]
-    target: str
-    low: float
-    high: float
-    name: str = ""
+    target: str  # the dotted key sampled, e.g. "plant.params.a1" or "plant.payload"
+    low: float  # in the target's unit
+    high: float  # in the target's unit
+    name: str = ""  # grid keys distributions.NAME.FIELD set FIELD of each so named
 
     needs_nominal: ClassVar[bool] = False
 
@@ -56,12 +56,12 @@ class NormalDistribution:
     """
 
     type: Literal["normal"]
-    target: str
-    mean: float
-    std: float
-    low: float | None = None
-    high: float | None = None
-    name: str = ""
+    target: str  # the dotted key sampled, e.g. "plant.params.m1"
+    mean: float  # in the target's unit
+    std: float  # in the target's unit, >= 0
+    low: float | None = None  # truncation below, in the target's unit (omitted: none)
+    high: float | None = None  # truncation above, in the target's unit (omitted: none)
+    name: str = ""  # grid keys distributions.NAME.FIELD set FIELD of each so named
 
     needs_nominal: ClassVar[bool] = False
 
@@ -105,9 +105,9 @@ class RelativeDistribution:
     """
 
     type: Literal["relative"]
-    target: str
-    percent: float
-    name: str = ""
+    target: str  # the dotted key sampled; its nominal is the base experiment's value
+    percent: float  # [%] the half-width, 0 to 100
+    name: str = ""  # grid keys distributions.NAME.FIELD set FIELD of each so named
 
     needs_nominal: ClassVar[bool] = True
 

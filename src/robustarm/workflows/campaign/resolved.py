@@ -49,12 +49,13 @@ class CampaignSettings:
     [rad] of the late RMS error counted as success, and whether the controller's model takes the
     sampled values too ("sampled") or stays the base experiment's ("nominal")."""
 
-    name: str = ""
-    notes: str = ""
-    samples: int = 1
-    seed: int = 0
-    chunk_size: int = 4
-    tolerance: float = 0.01
+    name: str = ""  # names the campaign's tables and plots (default: the file's stem)
+    notes: str = ""  # free text
+    samples: int = 1  # Monte Carlo samples per grid point
+    seed: int = 0  # the campaign's seed (an integer >= 0); each run's derives from it
+    chunk_size: int = 4  # runs per chunk: the unit of work, retry and storage
+    tolerance: float = 0.01  # [rad] a run succeeds if max_i late RMS error_i <= this
+    # "nominal": the controller's model keeps the unsampled values; "sampled": it follows
     controller_model: Literal["nominal", "sampled"] = "nominal"
 
     def __post_init__(self) -> None:

@@ -101,8 +101,8 @@ class Variant:
 class _Settings(CampaignSettings):
     """The typed scalar part of a campaign file (read by :func:`parse_section`)."""
 
-    base: str
-    distributions: tuple[Distribution, ...] = ()
+    base: str  # a bundled experiment, or an experiment file (relative to the campaign's folder)
+    distributions: tuple[Distribution, ...] = ()  # sampled per run, one per parameter
 
 
 @dataclass(frozen=True, kw_only=True)
