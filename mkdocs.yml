@@ -70,6 +70,7 @@ nav:
       - "§3.2: the boundary layer": study/boundary-layer.md
       - "§3.3: PD+ and the bounds": study/pd-plus.md
       - "Chapter 4: the SCARA": study/scara.md
+      - "robustarm derive two_link": study/derive.md
       - The reproduction's numbers: reproduction.md
       - PD+ payload sweep: pd_plus.md
       - Choices where the seed is silent: choices.md
