@@ -74,8 +74,10 @@ def api_pages() -> dict[str, str]:
     for package in packages:
         module = importlib.import_module(package.name)
         summary = package.doc.split("\n\n")[0].replace("\n", " ")
-        index.append(f"| [`{package.name}`]({package.name}.md) | {len(package.names)}: "
-                     f"{summary.replace('|', '/')} |")
+        index.append(
+            f"| [`{package.name}`]({package.name}.md) | {len(package.names)}: "
+            f"{summary.replace('|', '/')} |"
+        )
         lines = [f"# `{package.name}`", "", package.doc.replace("::\n", ":\n"), ""]
         rendered, linked, other = [], [], []
         for name in package.names:
@@ -90,8 +92,14 @@ def api_pages() -> dict[str, str]:
             else:
                 linked.append(f"| `{package.name}.{name}` | [`{home}`][{home}] |")
         if linked:
-            lines += ["## Re-exported here", "", "| name | defined and documented at |",
-                      "|---|---|", *linked, ""]
+            lines += [
+                "## Re-exported here",
+                "",
+                "| name | defined and documented at |",
+                "|---|---|",
+                *linked,
+                "",
+            ]
         if other:
             lines += ["## Other names", "", "| name | kind |", "|---|---|", *other, ""]
         if rendered:

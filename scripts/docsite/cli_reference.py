@@ -50,7 +50,9 @@ def commands(parser: argparse.ArgumentParser, prefix: str = "robustarm") -> list
 
 
 def _argument_row(action: argparse.Action) -> str:
-    names = ", ".join(f"`{s}`" for s in action.option_strings) or f"`{action.metavar or action.dest}`"
+    names = (
+        ", ".join(f"`{s}`" for s in action.option_strings) or f"`{action.metavar or action.dest}`"
+    )
     metavar = action.metavar if action.option_strings and action.nargs != 0 else None
     if isinstance(metavar, tuple):
         metavar = " ".join(metavar)
@@ -60,7 +62,9 @@ def _argument_row(action: argparse.Action) -> str:
     if action.nargs in ("*", "+"):
         value += " …"
     default = action.default
-    shown = "" if default in (None, False, argparse.SUPPRESS) or action.nargs == 0 else f"`{default}`"
+    shown = (
+        "" if default in (None, False, argparse.SUPPRESS) or action.nargs == 0 else f"`{default}`"
+    )
     if action.choices is not None and not isinstance(action, argparse._SubParsersAction):
         choices = ", ".join(f"`{c}`" for c in action.choices)
         value = f"{value} (one of {choices})".strip()

@@ -36,8 +36,20 @@ from docsite.schema_reference import (  # noqa: E402
 
 # The seed's figures the study pages show (robustarm reproduce --list names them all).
 FIGURES = (
-    "fig3_2", "fig3_3", "fig3_5", "fig3_7", "fig3_10", "fig3_11", "fig3_14", "fig3_15",
-    "fig3_16", "fig3_17", "fig3_18", "fig3_19", "fig4_5", "fig4_7",
+    "fig3_2",
+    "fig3_3",
+    "fig3_5",
+    "fig3_7",
+    "fig3_10",
+    "fig3_11",
+    "fig3_14",
+    "fig3_15",
+    "fig3_16",
+    "fig3_17",
+    "fig3_18",
+    "fig3_19",
+    "fig4_5",
+    "fig4_7",
 )
 DPI = 80  # the site's figures: about 30–100 kB each
 
@@ -98,9 +110,7 @@ def on_config(config: Any) -> Any:
         if isinstance(section, dict) and "Reference" in section:
             for i, item in enumerate(section["Reference"]):
                 if isinstance(item, dict) and "Python API" in item:
-                    section["Reference"][i] = {
-                        "Python API": ["reference/api/index.md", *pages]
-                    }
+                    section["Reference"][i] = {"Python API": ["reference/api/index.md", *pages]}
     return config
 
 

@@ -101,7 +101,9 @@ def _own_comments(cls: type) -> dict[str, str]:
 def _from_docstring(doc: str, name: str) -> str:
     """The clause of a docstring that describes ``name`` ("name : text;" or "name: text.")."""
     flat = " ".join(doc.split())
-    pattern = rf"(?:^|[\s,;(])`{{0,2}}{re.escape(name)}`{{0,2}}(?:,\s*\w+)*\s?:\s(.+?)(?:;\s|(?<!e\.g)(?<!eq)(?<!i\.e)\.\s|\.$|$)"
+    start = rf"(?:^|[\s,;(])`{{0,2}}{re.escape(name)}`{{0,2}}(?:,\s*\w+)*\s?:\s"
+    end = r"(?:;\s|(?<!e\.g)(?<!eq)(?<!i\.e)\.\s|\.$|$)"  # "e.g." and "eq." end no clause
+    pattern = start + r"(.+?)" + end
     match = re.search(pattern, flat)
     return match.group(1).strip() if match else ""
 
@@ -162,7 +164,9 @@ def tables(cls: type, path: str = "", title: str = "", array: bool = False) -> l
             kind = f"an array of tables [[{full}]]"
         elif len(classes) > 1:
             tags = " \\| ".join(f'"{_tag(c)}"' for c in classes)
-            kind = f"a table whose type is {tags}" + (" (optional)" if "None" in str(hints[f.name]) else "")
+            kind = f"a table whose type is {tags}" + (
+                " (optional)" if "None" in str(hints[f.name]) else ""
+            )
         keys.append(Key(full, kind, _default(f), _unit(description), description))
         for sub in classes:
             tag = _tag(sub)
@@ -210,8 +214,8 @@ def experiment_file_reference() -> str:
         "Generated from the schema (`robustarm.config.schema`, the `[controller]` tables from "
         "the controller registry `robustarm.config.controllers`) each time the site is built. "
         "An experiment file is TOML; a key not listed here is refused with one line naming it "
-        "and the keys expected. Numbers may be arithmetic in strings (`\"pi/4 + 0.5\"`, "
-        "`\"radians(30)\"`: numbers, `+ - * / **`, parentheses, `pi`, `e`, `tau`, `sqrt`, "
+        'and the keys expected. Numbers may be arithmetic in strings (`"pi/4 + 0.5"`, '
+        '`"radians(30)"`: numbers, `+ - * / **`, parentheses, `pi`, `e`, `tau`, `sqrt`, '
         "`sin`, `cos`, `tan`, `exp`, `log`, `radians`; nothing is `eval`-ed). Any key can be "
         "changed from the command line: `--set controller.rho.rate=15`.",
         "",
@@ -246,6 +250,7 @@ _VARIANT = {
 def campaign_file_reference() -> str:
     """Every key of a campaign file, from :mod:`robustarm.workflows.campaign.schema`."""
     from robustarm.workflows.campaign import schema
+
     if set(_RAW) != set(schema._RAW_KEYS) or set(_VARIANT) != set(schema._VARIANT_KEYS):
         raise RuntimeError("the campaign schema's raw tables changed: describe them here")
     top = tables(schema._Settings)
@@ -260,8 +265,13 @@ def campaign_file_reference() -> str:
         "grid.variants.NAME",
         "A named variant of the base experiment: one more grid axis, in file order.",
         tuple(
-            Key(f"grid.variants.NAME.{name}", "a string" if name == "base" else "a table",
-                "none", "", text)
+            Key(
+                f"grid.variants.NAME.{name}",
+                "a string" if name == "base" else "a table",
+                "none",
+                "",
+                text,
+            )
             for name, text in _VARIANT.items()
         ),
     )
@@ -278,8 +288,14 @@ def campaign_file_reference() -> str:
     # and the draws combine.
     doc = inspect.cleandoc(schema.__doc__ or "")
     example, rules = doc.split("Top-level keys::", 1)[1].split("Overrides, in the order", 1)
-    intro += ["An annotated example:", "", "```toml", textwrap.dedent(example).strip("\n"),
-              "```", ""]
+    intro += [
+        "An annotated example:",
+        "",
+        "```toml",
+        textwrap.dedent(example).strip("\n"),
+        "```",
+        "",
+    ]
     for paragraph in ("Overrides, in the order" + rules).split("\n\n"):
         intro += [" ".join(paragraph.replace("``", "`").split()), ""]
     return _page("Campaign file reference", intro, [*top, raw, variant])

@@ -78,6 +78,21 @@ class Result:
             out["saturated_fraction"] = np.mean(self.signals["saturated"], axis=0)
         return out
 
+    def _repr_html_(self) -> str:
+        """In a notebook: the metrics table and the error plot."""
+        from robustarm import display
+
+        metrics = {k: v for k, v in self.metrics().items() if k != "message" or v}
+        n = self.q.shape[-1] if self.q.ndim == 2 else 0
+        title = f"Result: {n} joints, {self.t.size} samples to t = {float(self.t[-1]):g} s"
+        if self.diverged:
+            title += " (diverged)"
+        return display.card(
+            title,
+            display.metrics_table(metrics, header=("metric", "value (per joint)")),
+            display.error_plot(self.t, self.e, title="position error", units=self.joint_units),
+        )
+
     def late_mask(self, fraction: float = 0.5) -> Array:
         return late_window(self.t, fraction)
 

@@ -52,6 +52,35 @@ class BatchResult:
     def size(self) -> int:
         return int(self.diverged.shape[0])
 
+    def _repr_html_(self) -> str:
+        """In a notebook: each metric's spread over the runs (of its worst joint) and the
+        errors of up to 50 runs, or a histogram of the late error when no series were kept."""
+        from robustarm import display
+
+        rows: dict[str, str] = {"runs": f"{self.size}", "diverged": f"{int(self.diverged.sum())}"}
+        for name, values in self.metrics.items():
+            worst = np.asarray(values, dtype=float)
+            worst = worst.max(axis=-1) if worst.ndim == 2 else worst
+            finite = worst[np.isfinite(worst)]
+            if finite.size:
+                low, mid, high = np.quantile(finite, [0.0, 0.5, 1.0])
+                rows[name] = f"{low:.3g} / {mid:.3g} / {high:.3g}"
+        table = display.metrics_table(rows, header=("metric (worst joint)", "min / median / max"))
+        t_end = float(self.t[-1]) if self.t.size else 0.0
+        title = f"BatchResult: {self.size} runs to t = {t_end:g} s"
+        if self.q is not None:
+            errors = self.q_ref[None, :, :] - self.q[:50]
+            plot = display.error_plot(
+                self.t, errors, title="position error", units=self.joint_units
+            )
+        else:
+            plot = display.histogram(
+                np.asarray(self.metrics["late_max_error"]).max(axis=-1),
+                title="late max error, worst joint",
+                unit="rad",
+            )
+        return display.card(title, table, plot)
+
     def result(self, b: int) -> Result:
         """Run b as a :class:`~robustarm.result.Result` (needs the series at every sample)."""
         if self.q is None or self.dq is None or self.tau is None or self.log_every != 1:

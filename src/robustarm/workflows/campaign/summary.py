@@ -54,6 +54,20 @@ class CampaignSummary:
     stats: tuple[PointStats, ...]
     files: tuple[Path, ...]
 
+    def _repr_html_(self) -> str:
+        """In a notebook: the table per grid point and the summary's plots, inline."""
+        import html
+
+        from robustarm import display
+
+        images = [
+            display.png_tag(path.read_bytes(), path.stem)
+            for path in self.files
+            if path.suffix == ".png" and path.is_file()
+        ]
+        first, _, rest = self.text.partition("\n")
+        return display.card(first, f"<pre>{html.escape(rest)}</pre>", *images)
+
 
 def summarize(
     folder: Path, *, tolerance: float | None = None, resimulate_worst: bool = True
