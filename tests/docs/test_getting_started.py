@@ -4,12 +4,13 @@ Every ```bash block of the page runs, in order, as written, in one shell from th
 fresh ``git clone`` of this repository. What the test arranges around the commands, and why:
 
 * The install block (``python3 -m venv .venv && .venv/bin/pip install -q .``) runs as written,
-  but offline: before it, the clone's ``.venv`` gets a ``.pth`` naming a folder of links to the
-  running environment's installed packages (robustarm itself left out), and pip is told to use
-  no index and no build isolation. pip then installs robustarm from the clone, non-editable,
-  and finds every dependency already there, so the test needs no network and takes seconds
-  instead of minutes of downloads. The page's commands allow this because they create the venv
-  in place and install ``.``; nothing on the page is changed.
+  reusing this environment's packages: before it, the clone's ``.venv`` gets a ``.pth`` naming
+  a folder of links to the running environment's installed packages (robustarm and pip left
+  out). pip then installs robustarm from the clone, non-editable, and finds every dependency
+  already there: it fetches only the build backend (setuptools, into its isolated build
+  environment, as scripts/check.sh's install does), so the step takes seconds instead of
+  minutes of downloads. The page's commands allow this because they create the venv in place
+  and install ``.``; nothing on the page is changed.
 * The numba cache is the clone's own (the package is installed afresh), so the first run
   compiles its loop: about 1.5 minutes on two loaded cores.
 * The ```text blocks (the README's full reproduction and ``scripts/check.sh``) are not run: the
@@ -44,12 +45,15 @@ def test_the_page_has_the_commands_a_newcomer_needs() -> None:
 
 
 def _installed_packages_without_robustarm(target: Path) -> Path:
-    """A folder of links to this environment's site-packages entries, robustarm's left out."""
+    """A folder of links to this environment's site-packages entries but robustarm's and pip's."""
     site = Path(sysconfig.get_paths()["purelib"])
     target.mkdir()
     for entry in site.iterdir():
         name = entry.name.lower()
-        if name.startswith(("robustarm", "__editable__", "_robustarm")) or name.endswith(".pth"):
+        # pip left out too: the venv's own pip is what ensurepip installs (it skips a pip it sees)
+        if name.startswith(("robustarm", "__editable__", "_robustarm", "pip")) or name.endswith(
+            ".pth"
+        ):
             continue
         (target / entry.name).symlink_to(entry)
     return target
@@ -62,10 +66,10 @@ def test_getting_started_commands_work_in_a_fresh_clone(tmp_path: Path) -> None:
     clone = tmp_path / "robustarm"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
     version = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    ask = "import sys; print(f'python{sys.version_info[0]}.{sys.version_info[1]}')"
     found = subprocess.run(
-        ["python3", "-c", "import sys; print(f'python{sys.version_info[0]}.{sys.version_info[1]}')"],
-        capture_output=True, text=True, check=True,
-    ).stdout.strip()  # fmt: skip
+        ["python3", "-c", ask], capture_output=True, text=True, check=True
+    ).stdout.strip()
     if found != version:
         pytest.skip(f"python3 is {found}, this environment {version}: its packages do not fit")
     site = clone / ".venv" / "lib" / version / "site-packages"
@@ -74,8 +78,6 @@ def test_getting_started_commands_work_in_a_fresh_clone(tmp_path: Path) -> None:
     (site / "reuse_installed_packages.pth").write_text(f"{packages}\n", encoding="utf-8")
     env = {
         **{k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "VIRTUAL_ENV"))},
-        "PIP_NO_INDEX": "1",
-        "PIP_NO_BUILD_ISOLATION": "0",  # pip reads this "no-" option inverted: isolation off
         "PIP_DISABLE_PIP_VERSION_CHECK": "1",
         "MPLBACKEND": "Agg",
     }
