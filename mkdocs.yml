@@ -62,6 +62,7 @@ plugins:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - A tour: tour.md
   - The study:
       - study/index.md
       - "Chapter 2: models": study/models.md

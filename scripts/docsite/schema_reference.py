@@ -163,7 +163,7 @@ def tables(cls: type, path: str = "", title: str = "", array: bool = False) -> l
         if is_array:
             kind = f"an array of tables [[{full}]]"
         elif len(classes) > 1:
-            tags = " \\| ".join(f'"{_tag(c)}"' for c in classes)
+            tags = " | ".join(f'"{_tag(c)}"' for c in classes)
             kind = f"a table whose type is {tags}" + (
                 " (optional)" if "None" in str(hints[f.name]) else ""
             )
