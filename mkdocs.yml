@@ -46,6 +46,8 @@ plugins:
         python:
           paths: [src]
           options:
+            extensions:
+              - scripts/docsite/griffe_roles.py:ReSTRoles
             docstring_style: numpy
             show_source: false
             show_root_heading: true

@@ -13,6 +13,8 @@ import inspect
 import pkgutil
 from dataclasses import dataclass
 
+from docsite.griffe_roles import markdown
+
 
 @dataclass(frozen=True)
 class Package:
@@ -73,12 +75,12 @@ def api_pages() -> dict[str, str]:
     ]
     for package in packages:
         module = importlib.import_module(package.name)
-        summary = package.doc.split("\n\n")[0].replace("\n", " ")
+        summary = markdown(package.doc.split("\n\n")[0].replace("\n", " "))
         index.append(
             f"| [`{package.name}`]({package.name}.md) | {len(package.names)}: "
             f"{summary.replace('|', '/')} |"
         )
-        lines = [f"# `{package.name}`", "", package.doc.replace("::\n", ":\n"), ""]
+        lines = [f"# `{package.name}`", "", markdown(package.doc.replace("::\n", ":\n")), ""]
         rendered, linked, other = [], [], []
         for name in package.names:
             obj = getattr(module, name)

@@ -57,6 +57,13 @@ def test_every_public_name_is_in_the_api_reference(pages: dict[str, str]) -> Non
                 assert f"::: {home}\n" in every_page, home
 
 
+def test_rest_markup_becomes_markdown_code() -> None:
+    from docsite.griffe_roles import markdown
+
+    text = "see :func:`~robustarm.simulate.simulate`, :mod:`robustarm.lazy` and ``x = 1``"
+    assert markdown(text) == "see `simulate`, `robustarm.lazy` and `x = 1`"
+
+
 def test_every_rendered_name_exists(pages: dict[str, str]) -> None:
     """mkdocstrings would fail the strict build on a stale identifier; catch it here, cheaply."""
     targets = re.findall(r"^::: (\S+)$", "\n".join(pages.values()), flags=re.M)
