@@ -10,6 +10,7 @@ command                            module
 ``animate``, ``report``            :mod:`robustarm.cli.view`
 ``identify``, ``excite``           :mod:`robustarm.cli.identify`
 ``bench``                          :mod:`robustarm.cli.bench`
+``export``                         :mod:`robustarm.cli.export`
 =================================  ==============================================
 
 One dispatch style: each module's ``register(subparsers)`` adds its commands, each with
@@ -26,7 +27,7 @@ import sys
 from collections.abc import Sequence
 
 from robustarm import __version__
-from robustarm.cli import bench, campaign, experiment, identify, study, view
+from robustarm.cli import bench, campaign, experiment, export, identify, study, view
 from robustarm.config import ConfigError
 
 EXIT_BAD_INPUT = 2
@@ -38,6 +39,7 @@ REGISTRATIONS = (
     view.register,
     identify.register,
     bench.register,
+    export.register,
 )
 
 

@@ -1,0 +1,42 @@
+"""``robustarm export``: the experiment's controller as real-time C, optionally checked."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from robustarm.cli.options import add_force_option, add_set_option
+from robustarm.experiments import resolve_experiment
+
+
+def register(sub: Any) -> None:
+    """Add ``export`` to the ``robustarm`` subcommands."""
+    p = sub.add_parser(
+        "export",
+        help="write the experiment's controller as a C99 library (and check it)",
+        description="Write DIR/<name>_controller.h and .c (C99, no allocation, libm only, the "
+        "parameters baked in with their provenance), a Makefile, a CMakeLists.txt and main.c "
+        "(the loop on logged inputs). --check compiles it, runs the experiment's closed loop "
+        "with it in place of the Python controller and prints the largest relative torque "
+        "difference; exit 1 when it exceeds 1e-10. V̇ from the plant's acceleration is refused.",
+    )
+    p.add_argument("experiment", help="an experiment TOML file or a bundled experiment's name")
+    p.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    p.add_argument("--check", action="store_true",
+                   help="compile, load and run the closed loop against the Python law")  # fmt: skip
+    add_set_option(p, "a field of the file, e.g. --set controller.vdot_source=difference")
+    add_force_option(p)
+    p.set_defaults(handler=cmd_export)
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from robustarm.config import load_experiment
+    from robustarm.export.command import run_export
+
+    config = load_experiment(resolve_experiment(args.experiment), tuple(args.overrides))
+    files, line, passed = run_export(config, args.out, force=args.force, check=args.check)
+    print(f"wrote {args.out}: {', '.join(files)}")
+    if line is not None:
+        print(line)
+    return 0 if passed else 1

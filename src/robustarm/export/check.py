@@ -1,0 +1,181 @@
+"""``--check``: compile the library, load it, and run the closed loop with it in the Python
+controller's place against robustarm's plant, comparing every torque to the Python law's.
+
+The C controller drives the plant (:class:`CheckedController` returns the C torque to the
+simulator's reference loop); at each sample the Python controller, with its own state, computes
+its torque from the same inputs. The figure is the largest over the run of
+‖τ_C − τ_Py‖∞ / max(‖τ_Py‖∞, 1e-9 N·m): relative to the sample's largest torque.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import shutil
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robustarm.config.builders import Experiment
+from robustarm.control.base import logged_signals
+from robustarm.export.build_files import CFLAGS
+from robustarm.export.source import Library
+from robustarm.simulate import run_simulation
+from robustarm.trajectories import Reference
+from robustarm.types import Array
+
+TOLERANCE = 1e-10
+TORQUE_FLOOR = 1e-9  # N·m: below this a torque difference is compared absolutely
+
+
+class CompilerMissing(RuntimeError):
+    """No C compiler on this machine: the check cannot run (and says so)."""
+
+
+def compiler() -> str:
+    found = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
+    if found is None:
+        raise CompilerMissing("no C compiler (cc, gcc or clang) on PATH")
+    return found
+
+
+def compile_shared(lib: Library, folder: Path, *, cxx: bool = False) -> Path:
+    """Build ``folder/lib<prefix>.so`` under -Wall -Wextra -Werror -std=c99 -O2 (or as C++)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / lib.header_name).write_text(lib.header, encoding="utf-8")
+    (folder / lib.source_name).write_text(lib.source, encoding="utf-8")
+    out = folder / f"lib{lib.prefix}{'_cxx' if cxx else ''}.so"
+    if cxx:
+        cc = shutil.which("g++") or shutil.which("c++")
+        if cc is None:
+            raise CompilerMissing("no C++ compiler (g++, c++) on PATH")
+        flags = ["-x", "c++", "-Wall", "-Wextra", "-Werror", "-std=c++11", "-O2"]
+    else:
+        cc, flags = compiler(), list(CFLAGS)
+    command = [cc, *flags, "-shared", "-fPIC", str(folder / lib.source_name), "-o", str(out), "-lm"]
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        first = next((x for x in done.stderr.splitlines() if "error" in x), done.stderr.strip())
+        raise RuntimeError(f"{cc} failed on {lib.source_name}: {first}")
+    return out
+
+
+_DOUBLES = ctypes.POINTER(ctypes.c_double)
+
+
+class CLibrary:
+    """The compiled controller through ctypes: one state buffer, init/step/log."""
+
+    def __init__(self, path: Path, prefix: str, n: int) -> None:
+        self.dll = ctypes.CDLL(str(path))
+        self.n = n
+        size = getattr(self.dll, f"{prefix}_state_size")
+        size.restype = ctypes.c_ulong
+        self.state = ctypes.create_string_buffer(int(size()))
+        self._init = getattr(self.dll, f"{prefix}_init")
+        self._step = getattr(self.dll, f"{prefix}_step")
+        self._step.restype = ctypes.c_int
+        self._step.argtypes = [ctypes.c_void_p, ctypes.c_double, *[_DOUBLES] * 6]
+        self._log = getattr(self.dll, f"{prefix}_log")
+        names = getattr(self.dll, f"{prefix}_log_names")
+        names.restype = ctypes.c_char_p
+        self.log_names = names().decode().split(",")
+        self._log_buffer = (ctypes.c_double * len(self.log_names))()
+        self._tau = (ctypes.c_double * n)()
+
+    @staticmethod
+    def _ptr(x: Array) -> Any:
+        return np.ascontiguousarray(x, dtype=float).ctypes.data_as(_DOUBLES)
+
+    def init(self, q0: Array, dq0: Array) -> None:
+        self._init(self.state, self._ptr(q0), self._ptr(dq0))
+
+    def step(self, t: float, q: Array, dq: Array, ref: Reference) -> tuple[Array, int]:
+        args = [np.ascontiguousarray(x, dtype=float) for x in (q, dq, ref.q, ref.dq, ref.ddq)]
+        status = self._step(self.state, t, *(a.ctypes.data_as(_DOUBLES) for a in args), self._tau)
+        return np.array(self._tau[:]), int(status)
+
+    def log(self) -> Array:
+        self._log(self.state, self._log_buffer)
+        return np.array(self._log_buffer[:])
+
+
+@dataclass
+class CheckedController:
+    """The C law in the loop, the Python law beside it on the same inputs (the truth)."""
+
+    python: Any
+    c: CLibrary
+    worst_torque: float = 0.0
+    worst_state: float = 0.0
+    steps: int = 0
+    statuses: dict[int, int] = field(default_factory=dict)
+    needs_plant_acceleration: bool = False
+
+    def init(self, q0: Array, dq0: Array, ref0: Reference) -> Any:
+        self.c.init(q0, dq0)
+        return self.python.init(q0, dq0, ref0)
+
+    def __call__(
+        self, t: float, q: Array, dq: Array, ref: Reference, state: Any, **_: Any
+    ) -> tuple[Array, Any]:
+        tau_py, state = self.python(t, q, dq, ref, state)
+        tau_c, status = self.c.step(t, q, dq, ref)
+        tau_py = np.asarray(tau_py, dtype=float)
+        scale = max(float(np.max(np.abs(tau_py))), TORQUE_FLOOR)
+        self.worst_torque = max(self.worst_torque, float(np.max(np.abs(tau_c - tau_py))) / scale)
+        logged = np.concatenate(
+            [np.ravel(np.asarray(v, dtype=float)) for v in logged_signals(state).values()]
+        )
+        self.worst_state = max(self.worst_state, _relative(self.c.log(), logged))
+        self.statuses[status] = self.statuses.get(status, 0) + 1
+        self.steps += 1
+        return tau_c, state
+
+
+def _relative(a: Array, b: Array) -> float:
+    if a.shape != b.shape:
+        return float("inf")
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1.0), initial=0.0))
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The check's figures: the worst relative torque and state differences over the run."""
+
+    torque_difference: float
+    state_difference: float
+    steps: int
+    statuses: dict[int, int]
+    diverged: bool
+
+    @property
+    def passed(self) -> bool:
+        return self.torque_difference <= TOLERANCE and not self.diverged
+
+    def line(self) -> str:
+        return (
+            f"max relative torque difference: {self.torque_difference:.3g} over {self.steps} steps"
+        )
+
+
+def check_library(
+    lib: Library, experiment: Experiment, folder: Path, *, t_final: float | None = None
+) -> CheckResult:
+    """Compile ``lib`` in ``folder`` and run the experiment's closed loop with it."""
+    import dataclasses
+
+    path = compile_shared(lib, folder)
+    n = experiment.plant.n
+    checked = CheckedController(experiment.controller, CLibrary(path, lib.prefix, n))
+    options = experiment.options
+    if t_final is not None:
+        options = dataclasses.replace(options, t_final=t_final)
+    result = run_simulation(
+        experiment.plant, checked, experiment.trajectory, options, engine="reference"
+    )
+    return CheckResult(
+        checked.worst_torque, checked.worst_state, checked.steps, checked.statuses, result.diverged
+    )

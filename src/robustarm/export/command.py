@@ -1,0 +1,80 @@
+"""``robustarm export``: an experiment's controller as a C library, written and checked.
+
+:func:`export_library` builds the experiment and turns its controller and the controller's
+model into C (:mod:`.laws`, :mod:`.model_c`, :mod:`.source`); :func:`write_export` writes the
+folder atomically (:func:`robustarm.output.folders.atomic_folder`): nothing half-written.
+"""
+
+from __future__ import annotations
+
+import datetime
+from pathlib import Path
+
+from robustarm import __version__
+from robustarm.config import ConfigError, ExperimentConfig
+from robustarm.config.builders import Experiment, build
+from robustarm.export.build_files import cmakelists, main_c, makefile
+from robustarm.control import RobustInverseDynamics, SlotineLi
+from robustarm.export.laws import law_code, refuse_privileged
+from robustarm.export.model_c import model_code
+from robustarm.export.source import Library, Provenance, c_prefix, library
+from robustarm.output.folders import atomic_folder, check_replaceable
+
+
+def export_library(experiment: Experiment, *, date: str | None = None) -> Library:
+    """The experiment's controller as C; ConfigError (one line) for what cannot be exported."""
+    controller = experiment.controller
+    if isinstance(controller, RobustInverseDynamics):
+        refuse_privileged(controller)  # before the model's C is derived
+    needs_regressor = isinstance(controller, SlotineLi)
+    model = model_code(getattr(controller, "model", None), regressor=needs_regressor)
+    law = law_code(controller, model.regressor_size)
+    config = experiment.config
+    origin = Provenance(
+        experiment=config.name,
+        version=__version__,
+        date=date or datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        dt_control=experiment.options.dt_control,
+        notes=config.notes,
+    )
+    return library(c_prefix(config.name), law, model, origin)
+
+
+def write_export(lib: Library, out: Path, *, force: bool = False) -> list[str]:
+    """Write the library, its build files and main.c into ``out``; the names written."""
+    files = {
+        lib.header_name: lib.header,
+        lib.source_name: lib.source,
+        "main.c": main_c(lib),
+        "Makefile": makefile(lib),
+        "CMakeLists.txt": cmakelists(lib),
+    }
+    with atomic_folder(out, force=force) as folder:
+        for name, text in files.items():
+            (folder / name).write_text(text, encoding="utf-8")
+    return list(files)
+
+
+def run_export(
+    config: ExperimentConfig, out: Path, *, force: bool = False, check: bool = False
+) -> tuple[list[str], str | None, bool]:
+    """Export (and with ``check`` verify) one experiment: (files, the check's line, passed)."""
+    experiment = build(config)
+    check_replaceable(out, force=force)
+    lib = export_library(experiment)
+    line, passed = None, True
+    if check:
+        import tempfile
+
+        from robustarm.export.check import CompilerMissing, check_library
+
+        try:
+            with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
+                result = check_library(lib, experiment, Path(tmp))
+        except CompilerMissing as exc:
+            line = f"check skipped: {exc}"
+        except RuntimeError as exc:
+            raise ConfigError(f"--check: {str(exc).splitlines()[0]}") from None
+        else:
+            line, passed = result.line(), result.passed
+    return write_export(lib, out, force=force), line, passed

@@ -1,0 +1,50 @@
+"""One C emitter per control law; :func:`law_code` picks the controller's."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from robustarm.config import ConfigError
+from robustarm.control import (
+    ComputedTorque,
+    PDGravity,
+    PDPlus,
+    RobustInverseDynamics,
+    SlidingMode,
+    SlotineLi,
+)
+from robustarm.control.pid import PIDGravity
+from robustarm.export.laws.common import HELPERS, LawCode, Signal
+from robustarm.export.laws.computed_torque import computed_torque_code
+from robustarm.export.laws.pd import pd_gravity_code, pd_plus_code, pid_gravity_code
+from robustarm.export.laws.robust import refuse_privileged, robust_code
+from robustarm.export.laws.sliding import sliding_mode_code, slotine_li_code
+
+__all__ = ["HELPERS", "LawCode", "Signal", "law_code", "refuse_privileged"]
+
+
+def law_code(controller: Any, regressor_size: int = 0) -> LawCode:
+    """The C of ``controller``'s law; ConfigError (one line) for what export cannot write."""
+    if getattr(controller, "needs_plant_acceleration", False) and not isinstance(
+        controller, RobustInverseDynamics
+    ):
+        raise ConfigError(
+            f"controller: {type(controller).__name__} reads the plant's true acceleration, a "
+            "privileged simulation signal no robot has"
+        )
+    match controller:
+        case RobustInverseDynamics():
+            return robust_code(controller)
+        case ComputedTorque():
+            return computed_torque_code(controller)
+        case PDGravity():
+            return pd_gravity_code(controller)
+        case PIDGravity():
+            return pid_gravity_code(controller)
+        case PDPlus():
+            return pd_plus_code(controller)
+        case SlidingMode():
+            return sliding_mode_code(controller)
+        case SlotineLi():
+            return slotine_li_code(controller, regressor_size)
+    raise ConfigError(f"controller: a {type(controller).__name__} cannot be exported")

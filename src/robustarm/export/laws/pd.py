@@ -1,0 +1,151 @@
+"""The PD family in C: PD with gravity, PID with gravity (control/pd_gravity.py, pid.py) and
+PD+ with its gain objects (eq. 3.45–3.53, 3.98–3.99; control/pd_plus.py, gains.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robustarm.config import ConfigError
+from robustarm.control.gains import ConstantGain, NonlinearDerivativeGain, NonlinearProportionalGain
+from robustarm.control.pd_gravity import PDGravity
+from robustarm.control.pd_plus import PDPlus
+from robustarm.control.pid import PIDGravity
+from robustarm.export.laws.common import LawCode, Signal, constant, describe
+
+_ERRORS = (
+    "    for (i = 0; i < N; ++i) {",
+    "        e[i] = q_d[i] - q[i];",
+    "        de[i] = dq_d[i] - dq[i];",
+    "    }",
+)
+
+
+def pd_gravity_code(controller: PDGravity) -> LawCode:
+    """u = K_P q̃ + K_D q̃̇ + ĝ(q), summed as ``Kp @ e + Kd @ de + g_hat``."""
+    n = controller.model.n
+    return LawCode(
+        title="PD with gravity compensation",
+        equations="u = K_P q̃ + K_D q̃̇ + ĝ(q)",
+        constants=(constant("KP", controller.Kp), constant("KD", controller.Kd)),
+        state=(f"double g_hat[{n}];  /* ĝ(q) [N·m] */",),
+        signals=(Signal("g_hat", n, "ĝ(q)"),),
+        init=("    (void)dq0;", "    model_gravity(q0, s->g_hat);"),
+        step=(
+            "    double e[N], de[N], a[N], b[N];",
+            "    int i;",
+            "    (void)t;",
+            "    (void)ddq_d;",
+            "    (void)dq;",
+            *_ERRORS,
+            "    model_gravity(q, s->g_hat);",
+            "    matvec(N, N, KP, e, a);",
+            "    matvec(N, N, KD, de, b);",
+            "    for (i = 0; i < N; ++i) tau[i] = (a[i] + b[i]) + s->g_hat[i];",
+        ),
+        helpers=("matvec",),
+        parameters=(("Kp", describe(controller.Kp)), ("Kd", describe(controller.Kd))),
+    )
+
+
+def pid_gravity_code(controller: PIDGravity) -> LawCode:
+    """z_k = z_{k−1} + (t_k − t_{k−1}) q̃_k; u = K_P q̃ + K_I z + K_D q̃̇ + ĝ(q)."""
+    n = controller.model.n
+    return LawCode(
+        title="PID with gravity compensation",
+        equations="u = K_P q̃ + K_I ∫q̃ dt + K_D q̃̇ + ĝ(q)",
+        constants=tuple(constant(k.upper(), getattr(controller, k)) for k in ("Kp", "Ki", "Kd")),
+        state=(
+            "double t_prev;  /* time of the previous sample [s] (NAN before the first) */",
+            f"double integral[{n}];  /* ∫q̃ dt [rad·s] */",
+        ),
+        signals=(Signal("integral", n, "∫q̃ dt"),),
+        init=("    int i;", "    (void)q0;", "    (void)dq0;", "    s->t_prev = NAN;",
+              "    for (i = 0; i < N; ++i) s->integral[i] = 0.0;"),  # fmt: skip
+        step=(
+            "    double e[N], de[N], g[N], a[N], b[N], c[N], dt;",
+            "    int i;",
+            "    (void)ddq_d;",
+            "    (void)dq;",
+            *_ERRORS,
+            "    dt = isfinite(s->t_prev) ? t - s->t_prev : 0.0;",
+            "    for (i = 0; i < N; ++i) s->integral[i] = s->integral[i] + dt * e[i];",
+            "    model_gravity(q, g);",
+            "    matvec(N, N, KP, e, a);",
+            "    matvec(N, N, KI, s->integral, b);",
+            "    matvec(N, N, KD, de, c);",
+            "    for (i = 0; i < N; ++i) tau[i] = ((a[i] + b[i]) + c[i]) + g[i];",
+            "    s->t_prev = t;",
+        ),
+        helpers=("matvec",),
+        parameters=tuple((k, describe(getattr(controller, k))) for k in ("Kp", "Ki", "Kd")),
+    )
+
+
+def _gain(name: str, gain: object) -> tuple[list[str], list[str], list[tuple[str, str]]]:
+    """Constants and the C filling the n×n matrix ``name`` from e, de (control/gains.py)."""
+    if isinstance(gain, ConstantGain):
+        return [constant(f"{name}_K", gain.K)], [
+            f"    for (i = 0; i < N * N; ++i) {name}[i] = {name}_K[i];"
+        ], [(name, describe(gain.K))]
+    if isinstance(gain, NonlinearProportionalGain):
+        entry = f"{name}_k[i] / ({name}_c[i] + fabs(e[i]))"  # eq. 3.98
+        fields = (("k", gain.k), ("c", gain.c))
+    elif isinstance(gain, NonlinearDerivativeGain):
+        entry = f"{name}_h[i] / (({name}_r[i] + fabs(e[i])) * (1 + {name}_s[i] * fabs(de[i])))"
+        fields = (("h", gain.h), ("r", gain.r), ("s", gain.s))  # eq. 3.99
+    else:
+        raise ConfigError(f"controller.{name}: a {type(gain).__name__} gain cannot be exported")
+    off = np.asarray(gain.off_diagonal, dtype=float)
+    consts = [constant(f"{name}_{k}", v) for k, v in fields] + [constant(f"{name}_OFF", off)]
+    body = [
+        "    for (i = 0; i < N; ++i)",
+        "        for (j = 0; j < N; ++j)",
+        f"            {name}[i * N + j] = (i == j ? {entry} : 0.0) + {name}_OFF[i * N + j];",
+    ]
+    params = [(f"{name}.{k}", describe(v)) for k, v in fields] + [(f"{name}.off", describe(off))]
+    return consts, body, params
+
+
+def pd_plus_code(controller: PDPlus) -> LawCode:
+    """u = B_n q̈_d + C_n q̇_d + g_n + K_p(q̃) q̃ + K_d(q̃, q̃̇) q̃̇ (eq. 3.46, 3.53)."""
+    n = controller.model.n
+    kp_c, kp_body, kp_params = _gain("Kp", controller.Kp)
+    kd_c, kd_body, kd_params = _gain("Kd", controller.Kd)
+    return LawCode(
+        title="PD+ (§3.3)",
+        equations="eq. 3.45–3.53, 3.98–3.99",
+        constants=tuple(kp_c + kd_c),
+        state=(f"double Kp[{n * n}];  /* K_p(q̃) used at this sample */",
+               f"double Kd[{n * n}];  /* K_d(q̃, q̃̇) */"),  # fmt: skip
+        signals=(Signal("Kp", n * n, "K_p"), Signal("Kd", n * n, "K_d")),
+        init=(
+            "    double e[N], de[N];",
+            "    int i, j;",
+            "    (void)q0;",
+            "    (void)dq0;",
+            "    for (i = 0; i < N; ++i) e[i] = de[i] = 0.0;",
+            "    { double *Kp = s->Kp, *Kd = s->Kd;",
+            *kp_body,
+            *kd_body,
+            "    }",
+        ),
+        step=(
+            "    double e[N], de[N], B[N * N], C[N * N], g[N];",
+            "    double *Kp = s->Kp, *Kd = s->Kd;",
+            "    int i, j;",
+            "    (void)t;",
+            *_ERRORS,
+            "    model_mass(q, B);",
+            "    model_coriolis(q, dq, C);",
+            "    model_gravity(q, g);",
+            "    matvec(N, N, B, ddq_d, tau);",
+            "    matvec_add(N, N, C, dq_d, tau);",
+            "    for (i = 0; i < N; ++i) tau[i] = tau[i] + g[i];",
+            *kp_body,
+            *kd_body,
+            "    matvec_add(N, N, Kp, e, tau);",
+            "    matvec_add(N, N, Kd, de, tau);",
+        ),
+        helpers=("matvec", "matvec_add"),
+        parameters=tuple(kp_params + kd_params),
+    )
