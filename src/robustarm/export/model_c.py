@@ -10,8 +10,9 @@ depend on the family::
     model_bias(q, dq, nb)       n̂ = Ĉ q̇ + F̂ + ĝ (n)              eq. 3.4
     model_regressor(q, dq, ddq, Y)  Y(q, q̇, q̈) (n×p), only where the law needs it  eq. 2.68
 
-Closed forms are their own kernels traced through sympy (:mod:`.symbolic`) and printed with
-common subexpressions shared.
+Closed forms are their own kernels traced through sympy (:mod:`.closed_form_c`), Lagrangian
+chains their Lagrange formulation derived in sympy (:mod:`.lagrange_c`); both are printed with
+common subexpressions shared (:func:`~robustarm.export.symbolic.c_assignments`).
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.config import ConfigError
-from robustarm.export.symbolic import c_assignments, symbols, traced
+from robustarm.export.symbolic import c_assignments
 from robustarm.models.closed_form.assemble import PackedKernelMethods
 
 
@@ -106,74 +107,52 @@ BIAS = """static void model_bias(const double q[], const double dq[], double nb[
 }"""
 
 
-def _function(signature: str, body: list[str], reads: tuple[str, ...]) -> str:
-    unused = [f"    (void){name};" for name in reads]
+def _function(signature: str, target: str, values: Any, inputs: tuple[tuple[str, int], ...]) -> str:
+    """A static C function assigning ``target[i]`` from the flattened sympy ``values``."""
+    body = c_assignments([(f"{target}[{i}]", e) for i, e in enumerate(np.ravel(values))], inputs)
+    text = "\n".join(body)
+    unused = [f"    (void){name};" for name, _ in inputs if f"{name}[" not in text]
     return "\n".join([signature, "{", *unused, *body, "}"])
 
 
-def closed_form_code(model: PackedKernelMethods, *, regressor: bool) -> ModelCode:
-    """B̂, Ĉ, ĝ (and Y) of a closed-form arm from its kernels, its parameters as constants."""
-    kernels = model._kernels
-    n = int(model.n)  # type: ignore[attr-defined]
-    names = tuple(kernels.PARAMETER_NAMES)
-    p = [sympy_symbol(f"P_{name}") for name in names]
-    q, dq, ddq = symbols("q", n), symbols("dq", n), symbols("ddq", n)
-    B = np.empty((n, n), dtype=object)
-    traced(kernels.mass_matrix_into)(p, q, B)
-    C = np.empty((n, n), dtype=object)
-    traced(kernels.coriolis_into)(p, q, dq, C)
-    g = np.empty(n, dtype=object)
-    traced(kernels.gravity_into)(p, q, g)
-    parts = []
-    for signature, target, values, inputs in (
-        ("static void model_mass(const double q[], double B[])", "B", B, (("q", n),)),
-        (
-            "static void model_coriolis(const double q[], const double dq[], double C[])",
-            "C",
-            C,
-            (("q", n), ("dq", n)),
-        ),
-        ("static void model_gravity(const double q[], double g[])", "g", g, (("q", n),)),
-    ):
-        flat = list(values.ravel())
-        body = c_assignments([(f"{target}[{i}]", e) for i, e in enumerate(flat)], inputs)
-        read = {line.split(" = ")[0].split()[-1] for line in body}
-        reads = tuple(name for name, _ in inputs if not any(r.startswith(name + "_") for r in read))
-        parts.append(_function(signature, body, reads))
-    parts.append(_friction(model, n))
-    parts.append(BIAS)
-    size = 0
-    if regressor:
-        Y = np.asarray(traced(kernels.regressor)(list(p), np.array(q, dtype=object),
-                                                  np.array(dq, dtype=object),
-                                                  np.array(ddq, dtype=object)))  # fmt: skip
-        size = int(Y.shape[-1])
-        inputs = (("q", n), ("dq", n), ("ddq", n))
-        body = c_assignments([(f"Y[{i}]", e) for i, e in enumerate(Y.ravel())], inputs)
+def expression_functions(
+    model: Any, B: Any, C: Any, g: Any, Y: Any = None
+) -> tuple[tuple[str, str], ...]:
+    """The model's C functions from sympy expressions in ``q_i``, ``dq_i`` (and ``ddq_i``):
+    B, C (n, n), g (n,), Y (n, p) or None; friction from the model's ``joint_friction``."""
+    n = int(model.n)
+    q, dq = ("q", n), ("dq", n)
+    functions = [
+        ("model_mass", _function("static void model_mass(const double q[], double B[])", "B",
+                                 B, (q,))),
+        ("model_coriolis", _function(
+            "static void model_coriolis(const double q[], const double dq[], double C[])", "C",
+            C, (q, dq))),
+        ("model_gravity", _function("static void model_gravity(const double q[], double g[])",
+                                    "g", g, (q,))),
+        ("model_friction", _friction(model, n)),
+        ("model_bias", BIAS),
+    ]  # fmt: skip
+    if Y is not None:
         signature = (
             "static void model_regressor(const double q[], const double dq[], "
             "const double ddq[], double Y[])"
         )
-        read = {line.split(" = ")[0].split()[-1] for line in body}
-        reads = tuple(name for name, _ in inputs if not any(r.startswith(name + "_") for r in read))
-        parts.append(_function(signature, body, reads))
-    functions = tuple((re.search(r"(model_\w+)\(", text).group(1), text) for text in parts)  # type: ignore[union-attr]
-    values = tuple((name, float(v)) for name, v in zip(names, model.theta, strict=True))
-    family = f"closed form ({type(model).__name__})"
-    return ModelCode(family, n, values, functions, size)
-
-
-def sympy_symbol(name: str) -> Any:
-    import sympy
-
-    return sympy.Symbol(name, real=True)
+        functions.append(("model_regressor", _function(signature, "Y", Y, (q, dq, ("ddq", n)))))
+    return tuple(functions)
 
 
 def model_code(model: Any, *, regressor: bool = False) -> ModelCode:
     """The C of the controller's model, or ConfigError naming the families export knows."""
+    from robustarm.export.closed_form_c import closed_form_code
+    from robustarm.export.lagrange_c import lagrange_code
+    from robustarm.models.lagrange import LagrangianChain
+
     if isinstance(model, PackedKernelMethods):
         return closed_form_code(model, regressor=regressor)
+    if isinstance(model, LagrangianChain):
+        return lagrange_code(model, regressor=regressor)
     raise ConfigError(
-        f"model: a {type(model).__name__} cannot be exported yet: expected a closed-form arm "
-        "(two_link, scara)"
+        f"model: a {type(model).__name__} cannot be exported: expected a closed-form arm "
+        "(two_link, scara) or a Lagrangian chain"
     )
