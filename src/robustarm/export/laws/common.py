@@ -91,8 +91,8 @@ def constant(name: str, value: object) -> str:
 
 
 def describe(value: object) -> str:
-    """A constant as the header prints it."""
+    """A constant as the header prints it: nested lists of exact literals."""
     array = np.asarray(value, dtype=float)
-    return c_number(float(array)) if array.ndim == 0 else np.array2string(
-        array, precision=17, separator=", ", max_line_width=10_000
-    ).replace("\n", "")
+    if array.ndim == 0:
+        return c_number(float(array))
+    return str(array.tolist())

@@ -120,7 +120,10 @@ def pd_plus_code(controller: PDPlus) -> LawCode:
         signals=(Signal("Kp", n * n, "K_p"), Signal("Kd", n * n, "K_d")),
         init=(
             "    double e[N], de[N];",
-            "    int i, j;",
+            "    int i, j = 0;",
+            "    (void)j;",
+            "    (void)e;",
+            "    (void)de;",
             "    (void)q0;",
             "    (void)dq0;",
             "    for (i = 0; i < N; ++i) e[i] = de[i] = 0.0;",
@@ -132,7 +135,9 @@ def pd_plus_code(controller: PDPlus) -> LawCode:
         step=(
             "    double e[N], de[N], B[N * N], C[N * N], g[N];",
             "    double *Kp = s->Kp, *Kd = s->Kd;",
-            "    int i, j;",
+            "    int i, j = 0;",
+            "    (void)j;",
+            "    (void)i;",
             "    (void)t;",
             *_ERRORS,
             "    model_mass(q, B);",

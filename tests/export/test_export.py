@@ -1,0 +1,156 @@
+"""robustarm export: every law × model family compiles without a warning and its closed loop
+matches the Python controller's torques to 1e-10 (short loops here; the 10 s figures are in
+docs/export.md); the privileged V̇ is refused; the seed's code is small and carries its
+parameters."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robustarm.cli import main
+from robustarm.config import ConfigError, load_experiment
+from robustarm.config.builders import build
+from robustarm.experiments import resolve_experiment
+from robustarm.export.check import TOLERANCE, check_library, compile_shared
+from robustarm.export.command import export_library
+
+needs_cc = pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
+
+DIFFERENCE = ("controller.vdot_source=difference",)
+SCARA_CLOSED = ("plant.robot=scara", "model.robot=scara_wrong")
+PD_GRAVITY = ("controller.type=pid_gravity", "controller.Ki=[40.0, 20.0]")
+PD_PLUS_CONSTANT = (
+    "controller.Kp={type='constant', matrix=[[200.0, 10.0], [10.0, 100.0]]}",
+    "controller.Kd={type='constant', matrix=[40.0, 20.0]}",
+)
+ADAPTIVE_OPTIONS = (
+    "controller.vdot_source=filtered_difference",
+    "controller.vdot_filter_time=0.01",
+    # V̇_th < 0 so that ρ adapts (V̇ is negative from the start) and reaches ρ_max in 0.3 s
+    "controller.rho={type='adaptive', rate=1000.0, rho0=2.0, dead_zone=0.001, "
+    "vdot_threshold=-20.0, leakage=0.5, rho_max=20.0}",
+)
+SLOTINE_SCARA = (
+    # K_D within what the light wrist (I ≈ 2.5e-6 kg·m²) takes at T_s = 1 ms
+    "controller={type='slotine_li', Lambda=[5.0, 5.0, 5.0, 5.0], Kd=[0.5, 0.1, 20.0, 0.0005], "
+    "Gamma=[1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4]}",
+)
+LAGRANGE_TWO_LINK = ("plant.robot=two_link_lagrange", *DIFFERENCE)
+
+CASES = {
+    # the two-link closed form, every law
+    "robust adaptive, eps=0.07": ("seed_adaptive_k1000_eps007", DIFFERENCE),
+    "robust adaptive, every option": ("seed_adaptive_k1000", ADAPTIVE_OPTIONS),
+    "robust fixed rho": ("seed_fixed_rho16", DIFFERENCE),
+    "robust bound rho": (
+        "seed_fixed_rho16",
+        ("controller.rho={type='bound', alpha=0.3, Q_M=10.0, Phi=50.0, B_M=0.1}", *DIFFERENCE),
+    ),
+    "computed torque": ("seed_ct_uncertain", ()),
+    "pd gravity": ("seed_pd_gravity", ()),
+    "pid gravity": ("seed_pd_gravity", PD_GRAVITY),
+    "pd+ nonlinear gains": ("seed_pdplus_payload", ()),
+    "pd+ constant gains": ("seed_pdplus_payload", PD_PLUS_CONSTANT),
+    "sliding mode": ("seed_sliding_mode", ()),
+    "slotine-li, anti-windup": ("seed_slotine_li", ("controller.torque_limit=[400.0, 150.0]",)),
+    # the SCARA closed form
+    "scara robust": ("seed_scara_k1000_eps007", (*SCARA_CLOSED, *DIFFERENCE)),
+    "scara slotine-li": ("seed_scara_k1000", (*SCARA_CLOSED, *SLOTINE_SCARA)),
+    # a Lagrangian chain
+    "lagrange two-link robust": ("seed_robust_payload", LAGRANGE_TWO_LINK),
+}
+SECONDS = {"lagrange two-link robust": 0.1}  # the Lagrangian plant is slow in Python
+
+
+def _experiment(name: str, overrides: tuple[str, ...]):  # type: ignore[no-untyped-def]
+    return build(load_experiment(resolve_experiment(name), overrides))
+
+
+@needs_cc
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_every_law_and_family_matches_the_python_controller(case: str, tmp_path: Path) -> None:
+    name, overrides = CASES[case]
+    experiment = _experiment(name, overrides)
+    lib = export_library(experiment, date="test")
+    result = check_library(lib, experiment, tmp_path, t_final=SECONDS.get(case, 0.5))
+    assert result.steps == round(SECONDS.get(case, 0.5) / 1e-3) + 1
+    assert not result.diverged
+    assert result.torque_difference <= TOLERANCE, result.line()
+    assert result.state_difference <= 1e-8  # ρ, V, V̇, z, π̂, ... follow the Python state
+
+
+@needs_cc
+def test_the_adaptive_bound_is_reported_as_saturated(tmp_path: Path) -> None:
+    experiment = _experiment("seed_adaptive_k1000", ADAPTIVE_OPTIONS)
+    lib = export_library(experiment, date="test")
+    result = check_library(lib, experiment, tmp_path, t_final=0.3)
+    assert result.statuses.get(1, 0) > 0  # ρ reached ρ_max = 20 within 0.3 s
+    assert result.torque_difference <= TOLERANCE
+
+
+def test_privileged_vdot_is_refused_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main(["export", "seed_adaptive_k1000", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    for word in ("vdot_source", "plant_acceleration", "'difference'", "'filtered_difference'"):
+        assert word in err
+    assert not out.exists()
+    with pytest.raises(ConfigError, match="privileged"):
+        export_library(_experiment("seed_adaptive_k1000", ()))
+
+
+def test_the_seed_code_is_small_and_carries_its_parameters() -> None:
+    lib = export_library(_experiment("seed_adaptive_k1000", DIFFERENCE), date="2026-12-17")
+    lines = lib.source.count("\n") + lib.header.count("\n")
+    assert lines < 400, lines
+    header = lib.header
+    for text in ("seed_adaptive_k1000", "robustarm", "2026-12-17", "Kp = [[49.0, 0.0], [0.0, 68.0]]",
+                 "rho.rate = 1000.0", "a1 = 0.5", "a2 = 0.7", "m_l1 = 50.0", "epsilon = 0.0",
+                 "vdot_source = difference", "dt_control = 0.001"):  # fmt: skip
+        assert text in header, text
+    assert "malloc" not in lib.source and "#include <math.h>" in lib.source
+
+
+@needs_cc
+def test_the_cli_checks_and_writes_the_build_files(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "ctrl"
+    argv = ["export", "seed_fixed_rho16", "--out", str(out), "--check",
+            "--set", "simulation.t_final=0.05", "--set", "controller.vdot_source=difference"]  # fmt: skip
+    assert main(argv) == 0
+    printed = capsys.readouterr().out.strip().splitlines()
+    assert printed[-1].startswith("max relative torque difference: ")
+    assert printed[-1].endswith(" over 51 steps")
+    assert float(printed[-1].split()[4]) <= TOLERANCE
+    names = {p.name for p in out.iterdir()}
+    assert {"Makefile", "CMakeLists.txt", "main.c", "seed_fixed_rho16_controller.h"} <= names
+    # main.c runs the loop on logged inputs: one output row per input row, finite torques
+    exe = tmp_path / "main"
+    subprocess.run(["cc", "-Wall", "-Wextra", "-Werror", "-std=c99", "-O2", "-I", str(out),
+                    str(out / "main.c"), str(out / "seed_fixed_rho16_controller.c"), "-lm",
+                    "-o", str(exe)], check=True)  # fmt: skip
+    rows = [[k * 1e-3, 0, 0, 0, 0, 0.785, 1.571, 0, 0, 0.1, 0.2] for k in range(3)]
+    csv = "t,q1,q2,dq1,dq2,qd1,qd2,dqd1,dqd2,ddqd1,ddqd2\n"
+    csv += "".join(",".join(map(str, r)) + "\n" for r in rows)
+    (tmp_path / "in.csv").write_text(csv)
+    done = subprocess.run([str(exe), str(tmp_path / "in.csv")], capture_output=True, text=True,
+                          check=True)  # fmt: skip
+    lines = done.stdout.strip().splitlines()
+    assert lines[0].startswith("t,tau_1,tau_2,status,rho,V,Vdot")
+    assert len(lines) == 4
+    assert np.isfinite(np.array(lines[1].split(","), dtype=float)).all()
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="no C++ compiler")
+def test_the_library_also_compiles_as_cxx(tmp_path: Path) -> None:
+    lib = export_library(_experiment("seed_slotine_li", ()), date="test")
+    assert compile_shared(lib, tmp_path, cxx=True).exists()
