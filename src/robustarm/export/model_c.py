@@ -18,6 +18,7 @@ common subexpressions shared (:func:`~robustarm.export.symbolic.c_assignments`).
 from __future__ import annotations
 
 import re
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -107,6 +108,22 @@ BIAS = """static void model_bias(const double q[], const double dq[], double nb[
 }"""
 
 
+INVERSE_DYNAMICS = """static void model_inverse_dynamics(const double q[], const double dq[],
+    const double ddq[], double tau[])
+{
+    /* τ = B̂(q) q̈ + n̂(q, q̇) (control.base.inverse_dynamics_torque) */
+    double B[N * N], nb[N];
+    int i, j;
+    model_mass(q, B);
+    model_bias(q, dq, nb);
+    for (i = 0; i < N; ++i) {
+        double s = 0.0;
+        for (j = 0; j < N; ++j) s += B[i * N + j] * ddq[j];
+        tau[i] = s + nb[i];
+    }
+}"""
+
+
 def _function(signature: str, target: str, values: Any, inputs: tuple[tuple[str, int], ...]) -> str:
     """A static C function assigning ``target[i]`` from the flattened sympy ``values``."""
     body = c_assignments([(f"{target}[{i}]", e) for i, e in enumerate(np.ravel(values))], inputs)
@@ -132,6 +149,7 @@ def expression_functions(
                                     "g", g, (q,))),
         ("model_friction", _friction(model, n)),
         ("model_bias", BIAS),
+        ("model_inverse_dynamics", INVERSE_DYNAMICS),
     ]  # fmt: skip
     if Y is not None:
         signature = (
@@ -152,7 +170,12 @@ def model_code(model: Any, *, regressor: bool = False) -> ModelCode:
         return closed_form_code(model, regressor=regressor)
     if isinstance(model, LagrangianChain):
         return lagrange_code(model, regressor=regressor)
+    trees = sys.modules.get("robustarm.models.tree.model")  # loaded where a tree was built
+    if trees is not None and isinstance(model, trees.PinocchioModel):
+        from robustarm.export.tree_c import tree_code
+
+        return tree_code(model, regressor=regressor)
     raise ConfigError(
         f"model: a {type(model).__name__} cannot be exported: expected a closed-form arm "
-        "(two_link, scara) or a Lagrangian chain"
+        "(two_link, scara), a Lagrangian chain or a rigid-body tree"
     )

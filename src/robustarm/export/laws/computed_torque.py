@@ -21,7 +21,7 @@ def computed_torque_code(controller: ComputedTorque) -> LawCode:
         init=("    int i;", "    (void)q0;", "    (void)dq0;",
               "    for (i = 0; i < N; ++i) s->y[i] = 0.0;"),  # fmt: skip
         step=(
-            "    double e[N], de[N], B[N * N], nb[N];",
+            "    double e[N], de[N];",
             "    int i;",
             "    (void)t;",
             "    for (i = 0; i < N; ++i) {",
@@ -31,10 +31,7 @@ def computed_torque_code(controller: ComputedTorque) -> LawCode:
             "    matvec(N, N, KD, de, s->y);         /* y = q̈_d + K_D q̃̇ + K_P q̃ (eq. 3.8) */",
             "    for (i = 0; i < N; ++i) s->y[i] = ddq_d[i] + s->y[i];",
             "    matvec_add(N, N, KP, e, s->y);",
-            "    model_mass(q, B);",
-            "    model_bias(q, dq, nb);",
-            "    matvec(N, N, B, s->y, tau);          /* τ = B̂ y + n̂ (eq. 3.11) */",
-            "    for (i = 0; i < N; ++i) tau[i] = tau[i] + nb[i];",
+            "    model_inverse_dynamics(q, dq, s->y, tau);  /* τ = B̂ y + n̂ (eq. 3.11) */",
         ),
         helpers=("matvec", "matvec_add"),
         parameters=(("Kp", describe(controller.Kp)), ("Kd", describe(controller.Kd))),
