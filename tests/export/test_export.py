@@ -40,6 +40,11 @@ SLOTINE_SCARA = (
     "controller={type='slotine_li', Lambda=[5.0, 5.0, 5.0, 5.0], Kd=[0.5, 0.1, 20.0, 0.0005], "
     "Gamma=[1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4]}",
 )
+UR5_SLIDING = (
+    "controller={type='sliding_mode', Lambda=[5.0, 5.0, 5.0, 5.0, 5.0, 5.0], "
+    "Kd=[20.0, 20.0, 10.0, 5.0, 5.0, 2.0], k=[5.0, 5.0, 2.0, 1.0, 1.0, 0.5], "
+    "phi=[0.2, 0.2, 0.2, 0.2, 0.2, 0.2]}",
+)
 LAGRANGE_TWO_LINK = ("plant.robot=two_link_lagrange", *DIFFERENCE)
 
 CASES = {
@@ -63,8 +68,14 @@ CASES = {
     "scara slotine-li": ("seed_scara_k1000", (*SCARA_CLOSED, *SLOTINE_SCARA)),
     # a Lagrangian chain
     "lagrange two-link robust": ("seed_robust_payload", LAGRANGE_TWO_LINK),
+    # rigid-body trees: B, n (robust), the inverse dynamics (computed torque), C and g
+    "panda robust": ("panda_robust", DIFFERENCE),
+    "ur5 computed torque": ("ur5_computed_torque", ()),
+    "ur5 sliding mode": ("ur5_computed_torque", UR5_SLIDING),
 }
-SECONDS = {"lagrange two-link robust": 0.1}  # the Lagrangian plant is slow in Python
+# The Lagrangian plant is slow in Python; the trees' code takes a while to compile.
+SECONDS = {"lagrange two-link robust": 0.1, "panda robust": 0.2, "ur5 computed torque": 0.2,
+           "ur5 sliding mode": 0.2}  # fmt: skip
 
 
 def _experiment(name: str, overrides: tuple[str, ...]):  # type: ignore[no-untyped-def]

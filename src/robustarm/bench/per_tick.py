@@ -95,4 +95,43 @@ def bench_controllers(quick: bool) -> list[Row]:
                     met=tick < 1e-3,
                 )
             )
+        for name in EXPORTED:
+            row = _exported_row(arm_name, name, laws[name], traj, 20_000 if quick else 200_000)
+            rows += [row] if row is not None else []
     return rows
+
+
+EXPORTED = ("ComputedTorque", "robust AdaptiveRho, V̇ by difference")
+"""The laws whose ``robustarm export`` C is timed beside the Python objects."""
+C_GOALS = {("two-link", EXPORTED[1]): 1.0, ("Panda", EXPORTED[1]): 10.0}
+"""µs: the issue's targets for the exported step (#16); the rest are held to the 1 ms budget."""
+
+
+def _exported_row(arm_name: str, name: str, controller: Any, traj: Any, calls: int) -> Row | None:
+    """The exported C step's cost per tick (None where no C compiler is found)."""
+    from robustarm import __version__
+    from robustarm.export.check import CompilerMissing
+    from robustarm.export.command import controller_library
+    from robustarm.export.source import Provenance
+    from robustarm.export.timing import seconds_per_tick
+
+    n = controller.model.n
+    ref = traj(0.3)
+    origin = Provenance("bench", __version__, "bench", 1e-3)
+    try:
+        lib = controller_library(controller, "bench", origin)
+        tick = seconds_per_tick(
+            lib, (np.full(n, 0.05), np.full(n, 0.01), ref.q, ref.dq, ref.ddq), calls
+        )
+    except CompilerMissing:
+        return None
+    goal = C_GOALS.get((arm_name, name), 1000.0)
+    return Row(
+        "7 per tick",
+        f"{arm_name}: {name}, exported C step (robustarm export, cc -O2)",
+        tick * 1e6,
+        f"{calls:,} calls timed in C",
+        "µs",
+        goal=f"<= {goal:g} µs",
+        met=tick * 1e6 <= goal,
+    )

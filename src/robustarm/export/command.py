@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import datetime
 from pathlib import Path
+from typing import Any
 
 from robustarm import __version__
 from robustarm.config import ConfigError, ExperimentConfig
@@ -21,14 +22,18 @@ from robustarm.export.source import Library, Provenance, c_prefix, library
 from robustarm.output.folders import atomic_folder, check_replaceable
 
 
-def export_library(experiment: Experiment, *, date: str | None = None) -> Library:
-    """The experiment's controller as C; ConfigError (one line) for what cannot be exported."""
-    controller = experiment.controller
+def controller_library(controller: Any, prefix: str, origin: Provenance) -> Library:
+    """``controller`` (a built law on its model) as C; ConfigError for what cannot be exported."""
     if isinstance(controller, RobustInverseDynamics):
         refuse_privileged(controller)  # before the model's C is derived
     needs_regressor = isinstance(controller, SlotineLi)
     model = model_code(getattr(controller, "model", None), regressor=needs_regressor)
     law = law_code(controller, model.regressor_size)
+    return library(c_prefix(prefix), law, model, origin)
+
+
+def export_library(experiment: Experiment, *, date: str | None = None) -> Library:
+    """The experiment's controller as C, its provenance in the header."""
     config = experiment.config
     origin = Provenance(
         experiment=config.name,
@@ -37,7 +42,7 @@ def export_library(experiment: Experiment, *, date: str | None = None) -> Librar
         dt_control=experiment.options.dt_control,
         notes=config.notes,
     )
-    return library(c_prefix(config.name), law, model, origin)
+    return controller_library(experiment.controller, config.name, origin)
 
 
 def write_export(lib: Library, out: Path, *, force: bool = False) -> list[str]:
