@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robustarm import __version__
 from robustarm.cli import main
 from robustarm.config import ConfigError, load_experiment
 from robustarm.config.builders import build
@@ -87,7 +88,7 @@ def _experiment(name: str, overrides: tuple[str, ...]):  # type: ignore[no-untyp
 def test_every_law_and_family_matches_the_python_controller(case: str, tmp_path: Path) -> None:
     name, overrides = CASES[case]
     experiment = _experiment(name, overrides)
-    lib = export_library(experiment, date="test")
+    lib = export_library(experiment, version=__version__, date="test")
     result = check_library(lib, experiment, tmp_path, t_final=SECONDS.get(case, 0.5))
     assert result.steps == round(SECONDS.get(case, 0.5) / 1e-3) + 1
     assert not result.diverged
@@ -98,7 +99,7 @@ def test_every_law_and_family_matches_the_python_controller(case: str, tmp_path:
 @needs_cc
 def test_the_adaptive_bound_is_reported_as_saturated(tmp_path: Path) -> None:
     experiment = _experiment("seed_adaptive_k1000", ADAPTIVE_OPTIONS)
-    lib = export_library(experiment, date="test")
+    lib = export_library(experiment, version=__version__, date="test")
     result = check_library(lib, experiment, tmp_path, t_final=0.3)
     assert result.statuses.get(1, 0) > 0  # ρ reached ρ_max = 20 within 0.3 s
     assert result.torque_difference <= TOLERANCE
@@ -115,17 +116,20 @@ def test_privileged_vdot_is_refused_in_one_line(
         assert word in err
     assert not out.exists()
     with pytest.raises(ConfigError, match="privileged"):
-        export_library(_experiment("seed_adaptive_k1000", ()))
+        export_library(_experiment("seed_adaptive_k1000", ()), version=__version__)
 
 
 def test_the_seed_code_is_small_and_carries_its_parameters() -> None:
-    lib = export_library(_experiment("seed_adaptive_k1000", DIFFERENCE), date="2026-12-17")
+    lib = export_library(
+        _experiment("seed_adaptive_k1000", DIFFERENCE), version=__version__, date="2026-12-17"
+    )
     lines = lib.source.count("\n") + lib.header.count("\n")
     assert lines < 400, lines
     header = lib.header
-    for text in ("seed_adaptive_k1000", "robustarm", "2026-12-17", "Kp = [[49.0, 0.0], [0.0, 68.0]]",
-                 "rho.rate = 1000.0", "a1 = 0.5", "a2 = 0.7", "m_l1 = 50.0", "epsilon = 0.0",
-                 "vdot_source = difference", "dt_control = 0.001"):  # fmt: skip
+    for text in ("seed_adaptive_k1000", "robustarm", "2026-12-17",
+                 "Kp = [[49.0, 0.0], [0.0, 68.0]]", "rho.rate = 1000.0", "a1 = 0.5", "a2 = 0.7",
+                 "m_l1 = 50.0", "epsilon = 0.0", "vdot_source = difference",
+                 "dt_control = 0.001"):  # fmt: skip
         assert text in header, text
     assert "malloc" not in lib.source and "#include <math.h>" in lib.source
 
@@ -135,8 +139,8 @@ def test_the_cli_checks_and_writes_the_build_files(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "ctrl"
-    argv = ["export", "seed_fixed_rho16", "--out", str(out), "--check",
-            "--set", "simulation.t_final=0.05", "--set", "controller.vdot_source=difference"]  # fmt: skip
+    argv = ["export", "seed_fixed_rho16", "--out", str(out), "--check", "--set",
+            "simulation.t_final=0.05", "--set", "controller.vdot_source=difference"]  # fmt: skip
     assert main(argv) == 0
     printed = capsys.readouterr().out.strip().splitlines()
     assert printed[-1].startswith("max relative torque difference: ")
@@ -163,5 +167,5 @@ def test_the_cli_checks_and_writes_the_build_files(
 
 @pytest.mark.skipif(shutil.which("g++") is None, reason="no C++ compiler")
 def test_the_library_also_compiles_as_cxx(tmp_path: Path) -> None:
-    lib = export_library(_experiment("seed_slotine_li", ()), date="test")
+    lib = export_library(_experiment("seed_slotine_li", ()), version=__version__, date="test")
     assert compile_shared(lib, tmp_path, cxx=True).exists()

@@ -110,7 +110,7 @@ C_GOALS = {("two-link", EXPORTED[1]): 1.0, ("Panda", EXPORTED[1]): 10.0}
 def _exported_row(arm_name: str, name: str, controller: Any, traj: Any, calls: int) -> Row | None:
     """The exported C step's cost per tick (None where no C compiler is found)."""
     from robustarm import __version__
-    from robustarm.export.check import CompilerMissing
+    from robustarm.export.check import CompilerMissingError
     from robustarm.export.command import controller_library
     from robustarm.export.source import Provenance
     from robustarm.export.timing import seconds_per_tick
@@ -123,7 +123,7 @@ def _exported_row(arm_name: str, name: str, controller: Any, traj: Any, calls: i
         tick = seconds_per_tick(
             lib, (np.full(n, 0.05), np.full(n, 0.01), ref.q, ref.dq, ref.ddq), calls
         )
-    except CompilerMissing:
+    except CompilerMissingError:
         return None
     goal = C_GOALS.get((arm_name, name), 1000.0)
     return Row(

@@ -31,11 +31,14 @@ def register(sub: Any) -> None:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    from robustarm import __version__
     from robustarm.config import load_experiment
     from robustarm.export.command import run_export
 
     config = load_experiment(resolve_experiment(args.experiment), tuple(args.overrides))
-    files, line, passed = run_export(config, args.out, force=args.force, check=args.check)
+    files, line, passed = run_export(
+        config, args.out, version=__version__, force=args.force, check=args.check
+    )
     print(f"wrote {args.out}: {', '.join(files)}")
     if line is not None:
         print(line)

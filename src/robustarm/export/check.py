@@ -30,14 +30,14 @@ TOLERANCE = 1e-10
 TORQUE_FLOOR = 1e-9  # N·m: below this a torque difference is compared absolutely
 
 
-class CompilerMissing(RuntimeError):
+class CompilerMissingError(RuntimeError):
     """No C compiler on this machine: the check cannot run (and says so)."""
 
 
 def compiler() -> str:
     found = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
     if found is None:
-        raise CompilerMissing("no C compiler (cc, gcc or clang) on PATH")
+        raise CompilerMissingError("no C compiler (cc, gcc or clang) on PATH")
     return found
 
 
@@ -50,7 +50,7 @@ def compile_shared(lib: Library, folder: Path, *, cxx: bool = False) -> Path:
     if cxx:
         cc = shutil.which("g++") or shutil.which("c++")
         if cc is None:
-            raise CompilerMissing("no C++ compiler (g++, c++) on PATH")
+            raise CompilerMissingError("no C++ compiler (g++, c++) on PATH")
         flags = ["-x", "c++", "-Wall", "-Wextra", "-Werror", "-std=c++11", "-O2"]
     else:
         cc, flags = compiler(), list(CFLAGS)

@@ -7,7 +7,7 @@ like eq. 2.69; the joint variables are ``q_i``, ``dq_i``, ``ddq_i`` (0-based, as
 from __future__ import annotations
 
 import numpy as np
-import sympy
+import sympy  # type: ignore[import-untyped]
 
 from robustarm.export.model_c import ModelCode, expression_functions
 from robustarm.export.symbolic import symbols, traced

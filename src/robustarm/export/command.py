@@ -11,13 +11,12 @@ import datetime
 from pathlib import Path
 from typing import Any
 
-from robustarm import __version__
 from robustarm.config import ConfigError, ExperimentConfig
 from robustarm.config.builders import Experiment, build
-from robustarm.export.build_files import cmakelists, main_c, makefile
 from robustarm.control import RobustInverseDynamics, SlotineLi
+from robustarm.export.build_files import cmakelists, main_c, makefile
+from robustarm.export.families import model_code
 from robustarm.export.laws import law_code, refuse_privileged
-from robustarm.export.model_c import model_code
 from robustarm.export.source import Library, Provenance, c_prefix, library
 from robustarm.output.folders import atomic_folder, check_replaceable
 
@@ -32,12 +31,13 @@ def controller_library(controller: Any, prefix: str, origin: Provenance) -> Libr
     return library(c_prefix(prefix), law, model, origin)
 
 
-def export_library(experiment: Experiment, *, date: str | None = None) -> Library:
-    """The experiment's controller as C, its provenance in the header."""
+def export_library(experiment: Experiment, *, version: str, date: str | None = None) -> Library:
+    """The experiment's controller as C, its provenance (robustarm ``version``, ``date``:
+    now by default) in the header."""
     config = experiment.config
     origin = Provenance(
         experiment=config.name,
-        version=__version__,
+        version=version,
         date=date or datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         dt_control=experiment.options.dt_control,
         notes=config.notes,
@@ -61,22 +61,22 @@ def write_export(lib: Library, out: Path, *, force: bool = False) -> list[str]:
 
 
 def run_export(
-    config: ExperimentConfig, out: Path, *, force: bool = False, check: bool = False
+    config: ExperimentConfig, out: Path, *, version: str, force: bool = False, check: bool = False
 ) -> tuple[list[str], str | None, bool]:
     """Export (and with ``check`` verify) one experiment: (files, the check's line, passed)."""
     experiment = build(config)
     check_replaceable(out, force=force)
-    lib = export_library(experiment)
+    lib = export_library(experiment, version=version)
     line, passed = None, True
     if check:
         import tempfile
 
-        from robustarm.export.check import CompilerMissing, check_library
+        from robustarm.export.check import CompilerMissingError, check_library
 
         try:
             with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
                 result = check_library(lib, experiment, Path(tmp))
-        except CompilerMissing as exc:
+        except CompilerMissingError as exc:
             line = f"check skipped: {exc}"
         except RuntimeError as exc:
             raise ConfigError(f"--check: {str(exc).splitlines()[0]}") from None

@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 import numpy as np
-import sympy as sp
+import sympy as sp  # type: ignore[import-untyped]
 
 from robustarm.config import ConfigError
 from robustarm.export.model_c import ModelCode, expression_functions
@@ -43,7 +43,7 @@ def symbolic_chain(chain: SerialChain) -> SymbolicChain:
     links = tuple(
         SymLink(
             _number(link.mass),
-            tuple(_number(c) for c in link.com),  # type: ignore[arg-type]
+            tuple(_number(c) for c in link.com),
             sp.ImmutableMatrix(3, 3, [_number(x) for x in np.ravel(link.inertia)]),
         )
         for link in chain.links
@@ -54,12 +54,14 @@ def symbolic_chain(chain: SerialChain) -> SymbolicChain:
         for r in chain.rotors
     )  # fmt: skip
     gravity = tuple(_number(g) for g in chain.gravity_vector)
-    return SymbolicChain("exported", joints, links, rotors, gravity, ())  # type: ignore[arg-type]
+    return SymbolicChain("exported", joints, links, rotors, gravity, ())
 
 
 def _parameters(chain: SerialChain) -> tuple[tuple[str, float], ...]:
     out: list[tuple[str, float]] = []
-    for i, (joint, link, rotor) in enumerate(zip(chain.joints, chain.links, chain.rotors)):
+    for i, (joint, link, rotor) in enumerate(
+        zip(chain.joints, chain.links, chain.rotors, strict=True)
+    ):
         k = i + 1
         out += [(f"joint{k}.{f}", getattr(joint, f)) for f in ("a", "alpha", "d", "theta")]
         out.append((f"link{k}.mass", link.mass))

@@ -18,15 +18,12 @@ common subexpressions shared (:func:`~robustarm.export.symbolic.c_assignments`).
 from __future__ import annotations
 
 import re
-import sys
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from robustarm.config import ConfigError
 from robustarm.export.symbolic import c_assignments
-from robustarm.models.closed_form.assemble import PackedKernelMethods
 
 
 @dataclass(frozen=True)
@@ -42,7 +39,7 @@ class ModelCode:
     def source(self, law: str) -> str:
         """The functions ``law`` calls (and theirs), and the parameters they read: an unused
         static function or constant is a warning under -Wall -Wextra."""
-        wanted, kept = law, []
+        wanted, kept = law, list[str]()
         for name, text in reversed(self.functions):
             if re.search(rf"\b{name}\(", wanted):
                 kept.insert(0, text)
@@ -72,7 +69,7 @@ def c_array(values: Any) -> str:
     return "{" + ", ".join(c_number(v) for v in np.asarray(values, dtype=float).ravel()) + "}"
 
 
-def _friction(model: Any, n: int) -> str:
+def friction_function(model: Any, n: int) -> str:
     friction = model.joint_friction
     lines = ["static void model_friction(const double dq[], double f[])", "{"]
     lines.append("    int i;")
@@ -147,7 +144,7 @@ def expression_functions(
             C, (q, dq))),
         ("model_gravity", _function("static void model_gravity(const double q[], double g[])",
                                     "g", g, (q,))),
-        ("model_friction", _friction(model, n)),
+        ("model_friction", friction_function(model, n)),
         ("model_bias", BIAS),
         ("model_inverse_dynamics", INVERSE_DYNAMICS),
     ]  # fmt: skip
@@ -158,24 +155,3 @@ def expression_functions(
         )
         functions.append(("model_regressor", _function(signature, "Y", Y, (q, dq, ("ddq", n)))))
     return tuple(functions)
-
-
-def model_code(model: Any, *, regressor: bool = False) -> ModelCode:
-    """The C of the controller's model, or ConfigError naming the families export knows."""
-    from robustarm.export.closed_form_c import closed_form_code
-    from robustarm.export.lagrange_c import lagrange_code
-    from robustarm.models.lagrange import LagrangianChain
-
-    if isinstance(model, PackedKernelMethods):
-        return closed_form_code(model, regressor=regressor)
-    if isinstance(model, LagrangianChain):
-        return lagrange_code(model, regressor=regressor)
-    trees = sys.modules.get("robustarm.models.tree.model")  # loaded where a tree was built
-    if trees is not None and isinstance(model, trees.PinocchioModel):
-        from robustarm.export.tree_c import tree_code
-
-        return tree_code(model, regressor=regressor)
-    raise ConfigError(
-        f"model: a {type(model).__name__} cannot be exported: expected a closed-form arm "
-        "(two_link, scara), a Lagrangian chain or a rigid-body tree"
-    )

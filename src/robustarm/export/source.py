@@ -151,7 +151,9 @@ unsigned long {prefix}_state_size(void);
         if signal.size == 1:
             log_lines.append(f"    out[k++] = s->{signal.name};")
         else:
-            log_lines.append(f"    for (i = 0; i < {signal.size}; ++i) out[k++] = s->{signal.name}[i];")
+            log_lines.append(
+                f"    for (i = 0; i < {signal.size}; ++i) out[k++] = s->{signal.name}[i];"
+            )
     helpers = "\n\n".join(HELPERS[h] for h in law.helpers)
     constants = "\n".join(_used(law.constants, "\n".join(law.init + law.step)))
     init = "\n".join(law.init)

@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-import sympy
+import sympy  # type: ignore[import-untyped]
 
 from robustarm.models.closed_form import assemble
 
@@ -79,7 +79,9 @@ def c_assignments(
     ``name_i`` (see :func:`symbols`), bound to ``name[i]`` at the top.
     """
     exprs = [sympy.sympify(_number(e)) for _, e in outputs]
-    replacements, reduced = sympy.cse(exprs, symbols=sympy.numbered_symbols("x"), optimizations=None)
+    replacements, reduced = sympy.cse(
+        exprs, symbols=sympy.numbered_symbols("x"), optimizations=None
+    )
     used = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     lines = []
     for name, size in inputs:

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.config import ConfigError
-from robustarm.export.model_c import ModelCode, _friction
+from robustarm.export.model_c import ModelCode, friction_function
 from robustarm.export.tape import straight_line, trace
 from robustarm.fast import rigid_body
 from robustarm.fast.spatial import H_ARMATURE, H_INERTIA, H_PARENT
@@ -76,7 +76,7 @@ def tree_code(model: Any, *, regressor: bool) -> ModelCode:
             tape_C, C, "C", ("q", "dq"))),
         ("model_gravity", _function("static void model_gravity(const double q[], double g[])",
                                     tape_g, g, "g", ("q",))),
-        ("model_friction", _friction(model, n)),
+        ("model_friction", friction_function(model, n)),
         ("model_nle", _function(
             "static void model_nle(const double q[], const double dq[], double nb[])",
             tape_n, nb, "nb", ("q", "dq"))),

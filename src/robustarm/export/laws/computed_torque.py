@@ -18,8 +18,12 @@ def computed_torque_code(controller: ComputedTorque) -> LawCode:
         constants=(constant("KP", controller.Kp), constant("KD", controller.Kd)),
         state=(f"double y[{n}];  /* the outer-loop input y [rad/s²] (eq. 3.8) */",),
         signals=(Signal("y", n, "y"),),
-        init=("    int i;", "    (void)q0;", "    (void)dq0;",
-              "    for (i = 0; i < N; ++i) s->y[i] = 0.0;"),  # fmt: skip
+        init=(
+            "    int i;",
+            "    (void)q0;",
+            "    (void)dq0;",
+            "    for (i = 0; i < N; ++i) s->y[i] = 0.0;",
+        ),
         step=(
             "    double e[N], de[N];",
             "    int i;",

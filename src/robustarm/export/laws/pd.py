@@ -59,8 +59,13 @@ def pid_gravity_code(controller: PIDGravity) -> LawCode:
             f"double integral[{n}];  /* ∫q̃ dt [rad·s] */",
         ),
         signals=(Signal("integral", n, "∫q̃ dt"),),
-        init=("    int i;", "    (void)q0;", "    (void)dq0;", "    s->t_prev = NAN;",
-              "    for (i = 0; i < N; ++i) s->integral[i] = 0.0;"),  # fmt: skip
+        init=(
+            "    int i;",
+            "    (void)q0;",
+            "    (void)dq0;",
+            "    s->t_prev = NAN;",
+            "    for (i = 0; i < N; ++i) s->integral[i] = 0.0;",
+        ),
         step=(
             "    double e[N], de[N], g[N], a[N], b[N], c[N], dt;",
             "    int i;",
@@ -84,12 +89,14 @@ def pid_gravity_code(controller: PIDGravity) -> LawCode:
 def _gain(name: str, gain: object) -> tuple[list[str], list[str], list[tuple[str, str]]]:
     """Constants and the C filling the n×n matrix ``name`` from e, de (control/gains.py)."""
     if isinstance(gain, ConstantGain):
-        return [constant(f"{name}_K", gain.K)], [
-            f"    for (i = 0; i < N * N; ++i) {name}[i] = {name}_K[i];"
-        ], [(name, describe(gain.K))]
+        return (
+            [constant(f"{name}_K", gain.K)],
+            [f"    for (i = 0; i < N * N; ++i) {name}[i] = {name}_K[i];"],
+            [(name, describe(gain.K))],
+        )
     if isinstance(gain, NonlinearProportionalGain):
         entry = f"{name}_k[i] / ({name}_c[i] + fabs(e[i]))"  # eq. 3.98
-        fields = (("k", gain.k), ("c", gain.c))
+        fields: tuple[tuple[str, tuple[float, ...]], ...] = (("k", gain.k), ("c", gain.c))
     elif isinstance(gain, NonlinearDerivativeGain):
         entry = f"{name}_h[i] / (({name}_r[i] + fabs(e[i])) * (1 + {name}_s[i] * fabs(de[i])))"
         fields = (("h", gain.h), ("r", gain.r), ("s", gain.s))  # eq. 3.99
@@ -115,8 +122,10 @@ def pd_plus_code(controller: PDPlus) -> LawCode:
         title="PD+ (§3.3)",
         equations="eq. 3.45–3.53, 3.98–3.99",
         constants=tuple(kp_c + kd_c),
-        state=(f"double Kp[{n * n}];  /* K_p(q̃) used at this sample */",
-               f"double Kd[{n * n}];  /* K_d(q̃, q̃̇) */"),  # fmt: skip
+        state=(
+            f"double Kp[{n * n}];  /* K_p(q̃) used at this sample */",
+            f"double Kd[{n * n}];  /* K_d(q̃, q̃̇) */",
+        ),
         signals=(Signal("Kp", n * n, "K_p"), Signal("Kd", n * n, "K_d")),
         init=(
             "    double e[N], de[N];",

@@ -27,7 +27,11 @@ def refuse_privileged(controller: RobustInverseDynamics) -> None:
 def _rho_update(law: object) -> tuple[list[str], list[str], list[tuple[str, str]]]:
     """C computing ``rho`` from ``rho_prev``, ``xi_norm``, ``z_norm``, ``Vdot``, ``dt``."""
     if isinstance(law, FixedRho):
-        return [constant("RHO_FIXED", law.rho)], ["    rho = RHO_FIXED;"], [("ρ", c_number(law.rho))]
+        return (
+            [constant("RHO_FIXED", law.rho)],
+            ["    rho = RHO_FIXED;"],
+            [("ρ", c_number(law.rho))],
+        )
     if isinstance(law, BoundRho):
         consts = [constant(f"RHO_{k}", getattr(law, k)) for k in ("alpha", "Q_M", "Phi", "B_M")]
         body = [
@@ -35,7 +39,11 @@ def _rho_update(law: object) -> tuple[list[str], list[str], list[tuple[str, str]
             "    rho = (RHO_alpha * RHO_Q_M + RHO_alpha * K_NORM * xi_norm + RHO_B_M * RHO_Phi)"
             " / (1 - RHO_alpha);",
         ]
-        return consts, body, [(k, c_number(getattr(law, k))) for k in ("alpha", "Q_M", "Phi", "B_M")]
+        return (
+            consts,
+            body,
+            [(k, c_number(getattr(law, k))) for k in ("alpha", "Q_M", "Phi", "B_M")],
+        )
     if isinstance(law, AdaptiveRho):
         keys = ("rate", "rho0", "dead_zone", "vdot_threshold", "leakage", "rho_max")
         consts = [constant(f"RHO_{k}", getattr(law, k)) for k in keys]
