@@ -145,6 +145,8 @@ def test_the_cli_checks_and_writes_the_build_files(
     printed = capsys.readouterr().out.strip().splitlines()
     assert printed[-1].startswith("max relative torque difference: ")
     assert printed[-1].endswith(" over 51 steps")
+    if shutil.which("g++") is not None:
+        assert printed[-2].startswith("compiles as C++ too")
     assert float(printed[-1].split()[4]) <= TOLERANCE
     names = {p.name for p in out.iterdir()}
     assert {"Makefile", "CMakeLists.txt", "main.c", "seed_fixed_rho16_controller.h"} <= names

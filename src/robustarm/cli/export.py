@@ -36,10 +36,10 @@ def cmd_export(args: argparse.Namespace) -> int:
     from robustarm.export.command import run_export
 
     config = load_experiment(resolve_experiment(args.experiment), tuple(args.overrides))
-    files, line, passed = run_export(
+    files, lines, passed = run_export(
         config, args.out, version=__version__, force=args.force, check=args.check
     )
     print(f"wrote {args.out}: {', '.join(files)}")
-    if line is not None:
+    for line in lines:
         print(line)
     return 0 if passed else 1

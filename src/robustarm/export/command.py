@@ -62,24 +62,34 @@ def write_export(lib: Library, out: Path, *, force: bool = False) -> list[str]:
 
 def run_export(
     config: ExperimentConfig, out: Path, *, version: str, force: bool = False, check: bool = False
-) -> tuple[list[str], str | None, bool]:
-    """Export (and with ``check`` verify) one experiment: (files, the check's line, passed)."""
+) -> tuple[list[str], list[str], bool]:
+    """Export (and with ``check`` verify) one experiment: (files, the check's lines, passed);
+    the last line is ``max relative torque difference: X over N steps``."""
     experiment = build(config)
     check_replaceable(out, force=force)
     lib = export_library(experiment, version=version)
-    line, passed = None, True
+    lines: list[str] = []
+    passed = True
     if check:
         import tempfile
 
-        from robustarm.export.check import CompilerMissingError, check_library
+        from robustarm.export.check import CompilerMissingError, check_library, compile_shared
 
-        try:
-            with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
-                result = check_library(lib, experiment, Path(tmp))
-        except CompilerMissingError as exc:
-            line = f"check skipped: {exc}"
-        except RuntimeError as exc:
-            raise ConfigError(f"--check: {str(exc).splitlines()[0]}") from None
-        else:
-            line, passed = result.line(), result.passed
-    return write_export(lib, out, force=force), line, passed
+        with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
+            try:
+                compile_shared(lib, Path(tmp) / "cxx", cxx=True)
+                lines.append("compiles as C++ too (-x c++ -std=c++11 -Wall -Wextra -Werror)")
+            except CompilerMissingError as exc:
+                lines.append(f"C++ not checked: {exc}")
+            except RuntimeError as exc:
+                lines.append(f"does not compile as C++: {str(exc).splitlines()[0]}")
+            try:
+                result = check_library(lib, experiment, Path(tmp) / "c")
+            except CompilerMissingError as exc:
+                lines.append(f"check skipped: {exc}")
+            except RuntimeError as exc:
+                raise ConfigError(f"--check: {str(exc).splitlines()[0]}") from None
+            else:
+                lines.append(result.line())
+                passed = result.passed
+    return write_export(lib, out, force=force), lines, passed
