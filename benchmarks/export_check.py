@@ -64,6 +64,11 @@ CASES: dict[str, tuple[str, tuple[str, ...]]] = {
     "Panda tree, computed torque": ("panda_computed_torque", ()),
     "UR5 tree, robust": ("ur5_robust", D),
     "UR5 tree, computed torque": ("ur5_computed_torque", ()),
+    "Panda tree, Slotine–Li": ("panda_slotine_li", ()),
+    "Lagrangian chain (two-link), Slotine–Li": ("seed_robust_payload", (
+        "plant.robot=two_link_lagrange",
+        "controller={type='slotine_li', Lambda=[5.0, 5.0], Kd=[500.0, 200.0], "
+        f"Gamma=[{', '.join(['50.0'] * 22)}]}}")),
 }  # fmt: skip
 
 

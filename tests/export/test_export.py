@@ -46,6 +46,11 @@ UR5_SLIDING = (
     "Kd=[20.0, 20.0, 10.0, 5.0, 5.0, 2.0], k=[5.0, 5.0, 2.0, 1.0, 1.0, 0.5], "
     "phi=[0.2, 0.2, 0.2, 0.2, 0.2, 0.2]}",
 )
+LAGRANGE_SLOTINE = (
+    "plant.robot=two_link_lagrange",
+    "controller={type='slotine_li', Lambda=[5.0, 5.0], Kd=[500.0, 200.0], "
+    f"Gamma=[{', '.join(['50.0'] * 22)}]}}",
+)
 LAGRANGE_TWO_LINK = ("plant.robot=two_link_lagrange", *DIFFERENCE)
 
 CASES = {
@@ -73,10 +78,14 @@ CASES = {
     "panda robust": ("panda_robust", DIFFERENCE),
     "ur5 computed torque": ("ur5_computed_torque", ()),
     "ur5 sliding mode": ("ur5_computed_torque", UR5_SLIDING),
+    # Slotine–Li's regressor on a Lagrangian chain (sympy) and on a tree (taped RNEA columns)
+    "lagrange two-link slotine-li": ("seed_robust_payload", LAGRANGE_SLOTINE),
+    "panda slotine-li": ("panda_slotine_li", ()),
 }
 # The Lagrangian plant is slow in Python; the trees' code takes a while to compile.
 SECONDS = {"lagrange two-link robust": 0.1, "panda robust": 0.2, "ur5 computed torque": 0.2,
-           "ur5 sliding mode": 0.2}  # fmt: skip
+           "ur5 sliding mode": 0.2, "lagrange two-link slotine-li": 0.05,
+           "panda slotine-li": 0.05}  # fmt: skip
 
 
 def _experiment(name: str, overrides: tuple[str, ...]):  # type: ignore[no-untyped-def]

@@ -16,13 +16,12 @@ from typing import Any
 import numpy as np
 import sympy as sp  # type: ignore[import-untyped]
 
-from robustarm.config import ConfigError
 from robustarm.export.model_c import ModelCode, expression_functions
 from robustarm.export.symbolic import symbols
 from robustarm.models.lagrange import LagrangianChain
 from robustarm.models.lagrange.serial_chain import SerialChain
 from robustarm.models.lagrange.symbolic.chain import SymbolicChain, SymJoint, SymLink, SymRotor
-from robustarm.models.lagrange.symbolic.lagrange import derive_dynamics
+from robustarm.models.lagrange.symbolic.lagrange import derive_dynamics, full_regressor
 
 
 def _number(x: float) -> Any:
@@ -76,18 +75,14 @@ def _parameters(chain: SerialChain) -> tuple[tuple[str, float], ...]:
 
 def lagrange_code(model: LagrangianChain, *, regressor: bool) -> ModelCode:
     """B̂, Ĉ, ĝ of a Lagrangian chain (payload included) as straight-line C."""
-    if regressor:
-        raise ConfigError(
-            "controller: Slotine–Li on a Lagrangian chain cannot be exported yet: expected a "
-            "closed-form arm (two_link, scara) as its model"
-        )
     chain = symbolic_chain(model.loaded_chain)
     dynamics = derive_dynamics(chain)
     n = chain.n
-    q, dq = symbols("q", n), symbols("dq", n)
+    q, dq, ddq = symbols("q", n), symbols("dq", n), symbols("ddq", n)
     v = chain.variables
     subs: dict[Any, Any] = {v.q[i]: q[i] for i in range(n)}
     subs |= {v.dq[i]: dq[i] for i in range(n)}
+    subs |= {v.ddq[i]: ddq[i] for i in range(n)}
     subs |= {c: sp.cos(q[i]) for i, c in v.cos.items()}
     subs |= {s: sp.sin(q[i]) for i, s in v.sin.items()}
 
@@ -95,9 +90,12 @@ def lagrange_code(model: LagrangianChain, *, regressor: bool) -> ModelCode:
         return np.array(sp.Matrix(M).xreplace(subs).tolist(), dtype=object)
 
     B, C, g = numeric(dynamics.B), numeric(dynamics.C), numeric(dynamics.g).ravel()
+    # Y of eq. 2.64–2.68 (11 columns a joint, none dropped: Slotine–Li adapts every entry)
+    Y = numeric(full_regressor(chain)) if regressor else None
     return ModelCode(
-        "Lagrangian chain (LagrangianChain, eq. 2.34, 2.45, 2.50–2.51)",
+        "Lagrangian chain (LagrangianChain, eq. 2.34, 2.45, 2.50–2.51, 2.64–2.68)",
         n,
         _parameters(model.loaded_chain),
-        expression_functions(model, B, C, g),
+        expression_functions(model, B, C, g, Y),
+        0 if Y is None else int(Y.shape[1]),
     )

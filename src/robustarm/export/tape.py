@@ -21,14 +21,24 @@ from robustarm.export.model_c import c_number
 
 
 class Tape:
-    """The statements recorded so far: ``lines[k] = (name, text, operands)``."""
+    """The statements recorded so far: ``lines[k] = (name, text, operands)``.
+
+    A statement recorded twice (the same operation on the same values: a kernel run again on
+    the same inputs) is recorded once, so several runs on one tape share what they have in
+    common.
+    """
 
     def __init__(self) -> None:
         self.lines: list[tuple[str, str, tuple[Var, ...]]] = []
+        self._seen: dict[str, Var] = {}
 
     def record(self, text: str, operands: tuple[Var, ...]) -> Var:
+        known = self._seen.get(text)
+        if known is not None:
+            return known
         var = Var(self, f"t{len(self.lines)}", len(self.lines))
         self.lines.append((var.name, text, operands))
+        self._seen[text] = var
         return var
 
     def inputs(self, array: str, size: int) -> list[Var]:
@@ -126,13 +136,18 @@ def straight_line(
     return lines
 
 
+def run(kernel: Callable[..., None], theta: Any, inputs: Sequence[Any], out_shape: tuple[int, ...],
+        work_rows: int) -> Any:  # fmt: skip
+    """``out`` of ``kernel(theta, *inputs, out, work)``, the inputs taped :class:`Var` s."""
+    out = np.zeros(out_shape, dtype=object)
+    work = np.zeros((work_rows, int(theta[0])), dtype=object)
+    kernel(theta, *inputs, out, work)
+    return out
+
+
 def trace(kernel: Callable[..., None], theta: Any, arrays: Sequence[tuple[str, int]],
           out_shape: tuple[int, ...], work_rows: int) -> tuple[Tape, Any]:  # fmt: skip
     """Run ``kernel(theta, *inputs, out, work)`` on taped inputs; the tape and ``out``."""
     tape = Tape()
     inputs = [np.array(tape.inputs(name, size), dtype=object) for name, size in arrays]
-    n = int(theta[0])
-    out = np.zeros(out_shape, dtype=object)
-    work = np.zeros((work_rows, n), dtype=object)
-    kernel(theta, *inputs, out, work)
-    return tape, out
+    return tape, run(kernel, theta, inputs, out_shape, work_rows)

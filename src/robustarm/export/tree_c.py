@@ -15,7 +15,7 @@ import numpy as np
 
 from robustarm.config import ConfigError
 from robustarm.export.model_c import ModelCode, friction_function
-from robustarm.export.tape import straight_line, trace
+from robustarm.export.tape import Tape, run, straight_line, trace
 from robustarm.fast import rigid_body
 from robustarm.fast.spatial import H_ARMATURE, H_INERTIA, H_PARENT
 from robustarm.fast.tree_pack import pack_tree
@@ -50,13 +50,35 @@ def _parameters(theta: Any, names: tuple[str, ...]) -> tuple[tuple[str, float], 
     return tuple(out)
 
 
+# Pinocchio's dynamic parameters per body (m, mx, my, mz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz) as
+# entries of the packed inertia (m, h, Ixx Ixy Ixz Iyy Iyz Izz).
+_PACKED = (0, 1, 2, 3, 4, 5, 7, 6, 8, 9)
+
+
+def _regressor(theta: Any, n: int) -> tuple[Tape, Any]:
+    """Y(q, q̇, q̈) (n, 11n) as :meth:`PinocchioModel.regressor`: τ is linear in each body's
+    inertial parameters, so column k is the RNEA of the tree with parameter k alone set to 1
+    (gravity kept, armature 0); then one column per joint for its armature, q̈_i. One tape
+    for all columns: the kinematics they share is recorded once."""
+    tape = Tape()
+    q, dq, ddq = (np.array(tape.inputs(a, n), dtype=object) for a in ("q", "dq", "ddq"))
+    o_in, o_arm = int(theta[H_INERTIA]), int(theta[H_ARMATURE])
+    Y = np.zeros((n, 11 * n), dtype=object)
+    for body in range(n):
+        for b, k in enumerate(_PACKED):
+            unit = np.array(theta, dtype=float)
+            unit[o_in : o_in + 10 * n] = 0.0
+            unit[o_arm : o_arm + n] = 0.0
+            unit[o_in + 10 * body + k] = 1.0
+            Y[:, 10 * body + b] = run(rigid_body.rnea_into, unit, (q, dq, ddq), (n,),
+                                      rigid_body.WORK_ROWS)  # fmt: skip
+    for i in range(n):
+        Y[i, 10 * n + i] = ddq[i]
+    return tape, Y
+
+
 def tree_code(model: Any, *, regressor: bool) -> ModelCode:
-    """B̂, n̂, Ĉ, ĝ and the inverse dynamics of a Pinocchio tree as straight-line C."""
-    if regressor:
-        raise ConfigError(
-            "controller: Slotine–Li on a rigid-body tree cannot be exported yet: expected a "
-            "closed-form arm (two_link, scara) as its model"
-        )
+    """B̂, n̂, Ĉ, ĝ, the inverse dynamics (and Y) of a Pinocchio tree as straight-line C."""
     theta = pack_tree(model.tree)
     if isinstance(theta, str):
         raise ConfigError(f"model: the tree cannot be exported: {theta}")
@@ -93,10 +115,22 @@ def tree_code(model: Any, *, regressor: bool) -> ModelCode:
             "const double ddq[], double tau[])",
             "model_rnea(q, dq, ddq, tau);  /* one Newton–Euler pass (pinocchio.rnea) */", "tau")),
     )  # fmt: skip
+    size = 0
+    if regressor:
+        tape_Y, Y = _regressor(theta, n)
+        size = int(Y.shape[1])
+        signature = (
+            "static void model_regressor(const double q[], const double dq[], "
+            "const double ddq[], double Y[])"
+        )
+        functions += (
+            ("model_regressor", _function(signature, tape_Y, Y, "Y", ("q", "dq", "ddq"))),
+        )
     names = tuple(model.joint_names)
     return ModelCode(
         f"rigid-body tree ({type(model).__name__}, RNEA/CRBA of robustarm.fast.rigid_body)",
         n,
         _parameters(theta, names),
         functions,
+        size,
     )

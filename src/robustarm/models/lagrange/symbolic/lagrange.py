@@ -109,8 +109,9 @@ def standard_parameters(chain: SymbolicChain) -> list[sp.Expr]:
     return out
 
 
-def derive_regressor(chain: SymbolicChain) -> SymbolicRegressor:
-    """Y and π of ``chain`` from the Lagrangian of eq. 2.57, 2.62–2.63 (see module doc)."""
+def full_regressor(chain: SymbolicChain) -> sp.ImmutableMatrix:
+    """Y (n, 11 n) of ``chain``, every column of eq. 2.64's π (none dropped), from the
+    Lagrangian of eq. 2.57, 2.62–2.63 (see module doc)."""
     n = chain.n
     g0 = sp.Matrix(chain.gravity)
     dq = sp.Matrix(chain.dq)
@@ -142,17 +143,21 @@ def derive_regressor(chain: SymbolicChain) -> SymbolicRegressor:
         dt = sum(v.diff(p_k, j) * chain.dq[j] for j in range(n))
         dt += sum(sp.diff(p_k, dqj) * ddqj for dqj, ddqj in zip(chain.dq, chain.ddq, strict=True))
         tau.append(dt - v.diff(L, k))
-    Y_full = chain.reduce(sp.Matrix(tau).jacobian(symbols))
+    return chain.reduce(sp.Matrix(tau).jacobian(symbols))
+
+
+def derive_regressor(chain: SymbolicChain) -> SymbolicRegressor:
+    """Y and π of ``chain`` from the Lagrangian of eq. 2.57, 2.62–2.63 (see module doc)."""
+    Y_full = full_regressor(chain)
+    count = Y_full.shape[1]
     pi_full = standard_parameters(chain)
     keep = [
-        j
-        for j in range(len(symbols))
-        if any(e != 0 for e in Y_full[:, j]) and sp.expand(pi_full[j]) != 0
+        j for j in range(count) if any(e != 0 for e in Y_full[:, j]) and sp.expand(pi_full[j]) != 0
     ]
     names = tuple(f"{PARAMETERS_PER_JOINT[j % 11]}_{j // 11 + 1}" for j in keep)
     return SymbolicRegressor(
         sp.ImmutableMatrix(Y_full[:, keep]),
         sp.ImmutableMatrix([pi_full[j] for j in keep]),
         names,
-        len(symbols),
+        count,
     )
