@@ -180,3 +180,17 @@ def test_the_cli_checks_and_writes_the_build_files(
 def test_the_library_also_compiles_as_cxx(tmp_path: Path) -> None:
     lib = export_library(_experiment("seed_slotine_li", ()), version=__version__, date="test")
     assert compile_shared(lib, tmp_path, cxx=True).exists()
+
+
+def test_without_a_compiler_the_check_says_so_and_skips(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from robustarm.export import check
+    from robustarm.export.command import run_export
+
+    monkeypatch.setattr(check.shutil, "which", lambda name: None)
+    config = load_experiment(resolve_experiment("seed_pd_gravity"), ("simulation.t_final=0.01",))
+    files, lines, passed = run_export(config, tmp_path / "out", version=__version__, check=True)
+    assert passed and "seed_pd_gravity_controller.c" in files
+    assert lines == ["C++ not checked: no C++ compiler (g++, c++) on PATH",
+                     "check skipped: no C compiler (cc, gcc or clang) on PATH"]  # fmt: skip
