@@ -90,7 +90,7 @@ def tree_code(model: Any, *, regressor: bool) -> ModelCode:
     tape_C, C = trace(rigid_body.coriolis_into, theta, [q, dq], (n, n), rows)
     tape_n, nb = trace(rigid_body.bias_into, theta, [q, dq], (n,), rows)
     tape_r, tau = trace(rigid_body.rnea_into, theta, [q, dq, ddq], (n,), rows)
-    functions = (
+    functions: tuple[tuple[str, str], ...] = (
         ("model_mass", _function("static void model_mass(const double q[], double B[])",
                                  tape_B, B, "B", ("q",))),
         ("model_coriolis", _function(
