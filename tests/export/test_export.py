@@ -41,6 +41,12 @@ SLOTINE_SCARA = (
     "controller={type='slotine_li', Lambda=[5.0, 5.0, 5.0, 5.0], Kd=[0.5, 0.1, 20.0, 0.0005], "
     "Gamma=[1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4]}",
 )
+# viscous and Coulomb friction in the controller's model (and the plant's, so that q̇ changes sign)
+FRICTION = tuple(
+    f"{part}.friction={{viscous=[2.0, 1.0], coulomb=[1.5, 0.5]}}" for part in ("plant", "model")
+)
+UR5_FRICTION = ("model.friction={viscous=[2.0, 2.0, 1.0, 0.5, 0.5, 0.2], "
+                "coulomb=[1.0, 1.0, 0.5, 0.2, 0.2, 0.1]}",)  # fmt: skip
 UR5_SLIDING = (
     "controller={type='sliding_mode', Lambda=[5.0, 5.0, 5.0, 5.0, 5.0, 5.0], "
     "Kd=[20.0, 20.0, 10.0, 5.0, 5.0, 2.0], k=[5.0, 5.0, 2.0, 1.0, 1.0, 0.5], "
@@ -63,6 +69,7 @@ CASES = {
         ("controller.rho={type='bound', alpha=0.3, Q_M=10.0, Phi=50.0, B_M=0.1}", *DIFFERENCE),
     ),
     "computed torque": ("seed_ct_uncertain", ()),
+    "computed torque, model friction": ("seed_ct_uncertain", FRICTION),
     "pd gravity": ("seed_pd_gravity", ()),
     "pid gravity": ("seed_pd_gravity", PD_GRAVITY),
     "pd+ nonlinear gains": ("seed_pdplus_payload", ()),
@@ -77,6 +84,7 @@ CASES = {
     # rigid-body trees: B, n (robust), the inverse dynamics (computed torque), C and g
     "panda robust": ("panda_robust", DIFFERENCE),
     "ur5 computed torque": ("ur5_computed_torque", ()),
+    "ur5 computed torque, model friction": ("ur5_computed_torque", UR5_FRICTION),
     "ur5 sliding mode": ("ur5_computed_torque", UR5_SLIDING),
     # Slotine–Li's regressor on a Lagrangian chain (sympy) and on a tree (taped RNEA columns)
     "lagrange two-link slotine-li": ("seed_robust_payload", LAGRANGE_SLOTINE),
@@ -84,6 +92,7 @@ CASES = {
 }
 # The Lagrangian plant is slow in Python; the trees' code takes a while to compile.
 SECONDS = {"lagrange two-link robust": 0.1, "panda robust": 0.2, "ur5 computed torque": 0.2,
+           "ur5 computed torque, model friction": 0.1,
            "ur5 sliding mode": 0.2, "lagrange two-link slotine-li": 0.05,
            "panda slotine-li": 0.05}  # fmt: skip
 

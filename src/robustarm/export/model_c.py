@@ -48,7 +48,7 @@ class ModelCode:
         constants = [
             f"static const double P_{name} = {c_number(v)};"
             for name, v in self.parameters
-            if re.search(rf"\bP_{name}\b", body)
+            if re.search(rf"\bP_{re.escape(name)}\b", body)
         ]
         return "\n".join(constants) + "\n\n" + body
 
