@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import sympy  # type: ignore[import-untyped]
 
-from robustarm.export.model_c import ModelCode, expression_functions
+from robustarm.export.model_c import ModelCode, expression_functions, friction_parameters
 from robustarm.export.symbolic import symbols, traced
 from robustarm.models.closed_form.assemble import PackedKernelMethods
 
@@ -33,7 +33,7 @@ def closed_form_code(model: PackedKernelMethods, *, regressor: bool) -> ModelCod
     return ModelCode(
         f"closed form ({type(model).__name__})",
         n,
-        values,
+        values + friction_parameters(model),
         expression_functions(model, B, C, g, Y),
         0 if Y is None else int(Y.shape[-1]),
     )

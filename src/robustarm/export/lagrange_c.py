@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import sympy as sp  # type: ignore[import-untyped]
 
-from robustarm.export.model_c import ModelCode, expression_functions
+from robustarm.export.model_c import ModelCode, expression_functions, friction_parameters
 from robustarm.export.symbolic import symbols
 from robustarm.models.lagrange import LagrangianChain
 from robustarm.models.lagrange.serial_chain import SerialChain
@@ -95,7 +95,7 @@ def lagrange_code(model: LagrangianChain, *, regressor: bool) -> ModelCode:
     return ModelCode(
         "Lagrangian chain (LagrangianChain, eq. 2.34, 2.45, 2.50–2.51, 2.64–2.68)",
         n,
-        _parameters(model.loaded_chain),
+        _parameters(model.loaded_chain) + friction_parameters(model),
         expression_functions(model, B, C, g, Y),
         0 if Y is None else int(Y.shape[1]),
     )

@@ -69,6 +69,16 @@ def c_array(values: Any) -> str:
     return "{" + ", ".join(c_number(v) for v in np.asarray(values, dtype=float).ravel()) + "}"
 
 
+def friction_parameters(model: Any) -> tuple[tuple[str, float], ...]:
+    """The model's friction coefficients, for the header: F_v [N·m·s/rad], F_s [N·m]."""
+    friction = model.joint_friction
+    return tuple(
+        (f"friction.{kind}[{i}]", float(v))
+        for kind in ("viscous", "coulomb")
+        for i, v in enumerate(getattr(friction, kind))
+    )
+
+
 def friction_function(model: Any, n: int) -> str:
     friction = model.joint_friction
     lines = ["static void model_friction(const double dq[], double f[])", "{"]

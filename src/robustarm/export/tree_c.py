@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.config import ConfigError
-from robustarm.export.model_c import ModelCode, friction_function
+from robustarm.export.model_c import ModelCode, friction_function, friction_parameters
 from robustarm.export.tape import Tape, run, straight_line, trace
 from robustarm.fast import rigid_body
 from robustarm.fast.spatial import H_ARMATURE, H_INERTIA, H_PARENT
@@ -130,7 +130,7 @@ def tree_code(model: Any, *, regressor: bool) -> ModelCode:
     return ModelCode(
         f"rigid-body tree ({type(model).__name__}, RNEA/CRBA of robustarm.fast.rigid_body)",
         n,
-        _parameters(theta, names),
+        _parameters(theta, names) + friction_parameters(model),
         functions,
         size,
     )
