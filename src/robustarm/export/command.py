@@ -1,0 +1,95 @@
+"""``robustarm export``: an experiment's controller as a C library, written and checked.
+
+:func:`export_library` builds the experiment and turns its controller and the controller's
+model into C (:mod:`.laws`, :mod:`.model_c`, :mod:`.source`); :func:`write_export` writes the
+folder atomically (:func:`robustarm.output.folders.atomic_folder`): nothing half-written.
+"""
+
+from __future__ import annotations
+
+import datetime
+from pathlib import Path
+from typing import Any
+
+from robustarm.config import ConfigError, ExperimentConfig
+from robustarm.config.builders import Experiment, build
+from robustarm.control import RobustInverseDynamics, SlotineLi
+from robustarm.export.build_files import cmakelists, main_c, makefile
+from robustarm.export.families import model_code
+from robustarm.export.laws import law_code, refuse_privileged
+from robustarm.export.source import Library, Provenance, c_prefix, library
+from robustarm.output.folders import atomic_folder, check_replaceable
+
+
+def controller_library(controller: Any, prefix: str, origin: Provenance) -> Library:
+    """``controller`` (a built law on its model) as C; ConfigError for what cannot be exported."""
+    if isinstance(controller, RobustInverseDynamics):
+        refuse_privileged(controller)  # before the model's C is derived
+    needs_regressor = isinstance(controller, SlotineLi)
+    model = model_code(getattr(controller, "model", None), regressor=needs_regressor)
+    law = law_code(controller, model.regressor_size)
+    return library(c_prefix(prefix), law, model, origin)
+
+
+def export_library(experiment: Experiment, *, version: str, date: str | None = None) -> Library:
+    """The experiment's controller as C, its provenance (robustarm ``version``, ``date``:
+    now by default) in the header."""
+    config = experiment.config
+    origin = Provenance(
+        experiment=config.name,
+        version=version,
+        date=date or datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        dt_control=experiment.options.dt_control,
+        notes=config.notes,
+    )
+    return controller_library(experiment.controller, config.name, origin)
+
+
+def write_export(lib: Library, out: Path, *, force: bool = False) -> list[str]:
+    """Write the library, its build files and main.c into ``out``; the names written."""
+    files = {
+        lib.header_name: lib.header,
+        lib.source_name: lib.source,
+        "main.c": main_c(lib),
+        "Makefile": makefile(lib),
+        "CMakeLists.txt": cmakelists(lib),
+    }
+    with atomic_folder(out, force=force) as folder:
+        for name, text in files.items():
+            (folder / name).write_text(text, encoding="utf-8")
+    return list(files)
+
+
+def run_export(
+    config: ExperimentConfig, out: Path, *, version: str, force: bool = False, check: bool = False
+) -> tuple[list[str], list[str], bool]:
+    """Export (and with ``check`` verify) one experiment: (files, the check's lines, passed);
+    the last line is ``max relative torque difference: X over N steps``."""
+    experiment = build(config)
+    check_replaceable(out, force=force)
+    lib = export_library(experiment, version=version)
+    lines: list[str] = []
+    passed = True
+    if check:
+        import tempfile
+
+        from robustarm.export.check import CompilerMissingError, check_library, compile_shared
+
+        with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
+            try:
+                compile_shared(lib, Path(tmp) / "cxx", cxx=True)
+                lines.append("compiles as C++ too (-x c++ -std=c++11 -Wall -Wextra -Werror)")
+            except CompilerMissingError as exc:
+                lines.append(f"C++ not checked: {exc}")
+            except RuntimeError as exc:
+                lines.append(f"does not compile as C++: {str(exc).splitlines()[0]}")
+            try:
+                result = check_library(lib, experiment, Path(tmp) / "c")
+            except CompilerMissingError as exc:
+                lines.append(f"check skipped: {exc}")
+            except RuntimeError as exc:
+                raise ConfigError(f"--check: {str(exc).splitlines()[0]}") from None
+            else:
+                lines.append(result.line())
+                passed = result.passed
+    return write_export(lib, out, force=force), lines, passed
