@@ -19,7 +19,7 @@ import sympy as sp  # type: ignore[import-untyped]
 from robustarm.export.model_c import ModelCode, expression_functions, friction_parameters
 from robustarm.export.symbolic import symbols
 from robustarm.models.lagrange import LagrangianChain
-from robustarm.models.lagrange.serial_chain import SerialChain
+from robustarm.models.lagrange.dh_chain import DHChain
 from robustarm.models.lagrange.symbolic.chain import SymbolicChain, SymJoint, SymLink, SymRotor
 from robustarm.models.lagrange.symbolic.lagrange import derive_dynamics, full_regressor
 
@@ -33,7 +33,7 @@ def _angle(x: float) -> Any:
     return quarter * sp.pi / 2 if abs(x - quarter * math.pi / 2) < 1e-12 else sp.Float(x)
 
 
-def symbolic_chain(chain: SerialChain) -> SymbolicChain:
+def symbolic_chain(chain: DHChain) -> SymbolicChain:
     """``chain`` with every number a sympy number (and no free parameters)."""
     joints = tuple(
         SymJoint(j.kind, _number(j.a), _angle(j.alpha), _number(j.d), _angle(j.theta))
@@ -56,7 +56,7 @@ def symbolic_chain(chain: SerialChain) -> SymbolicChain:
     return SymbolicChain("exported", joints, links, rotors, gravity, ())
 
 
-def _parameters(chain: SerialChain) -> tuple[tuple[str, float], ...]:
+def _parameters(chain: DHChain) -> tuple[tuple[str, float], ...]:
     out: list[tuple[str, float]] = []
     for i, (joint, link, rotor) in enumerate(
         zip(chain.joints, chain.links, chain.rotors, strict=True)
