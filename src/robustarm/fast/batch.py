@@ -219,7 +219,7 @@ def simulate_batch(
             pctrl.rho_law, pctrl.kp_gain, pctrl.kd_gain, refs, float(dt_control), int(substeps),
             float(divergence_bound), int(log_every),
             float(t_all[0] + (1 - late_fraction) * (t_all[-1] - t_all[0])),
-            SETTLING_TOLERANCE, x, series, signals, acc, status, last, rho_final, *buffers,
+            SETTLING_TOLERANCE, x, series, signals, acc, status, last, rho_final, True, *buffers,
         )  # fmt: skip
     finally:
         numba.set_num_threads(previous)

@@ -192,12 +192,18 @@ def _make_run_batch(law: int, model_class: type, plant_class: type, stamp: int) 
         status: Any,
         last: Any,
         rho_final: Any,
+        with_metrics: bool,
         vectors: Any,
         matrices: Any,
         stages: Any,
         work: Any,
     ) -> None:
-        """The single loop for every b of a batch (axis 0 of the per-run arrays), in parallel."""
+        """The single loop for every b of a batch (axis 0 of the per-run arrays), in parallel.
+
+        ``with_metrics`` is an argument (always True) rather than a constant in the call: a
+        literal ``True`` types as ``Literal[bool]``, a signature of its own, and so compiled the
+        single loop a second time for every batch loop.
+        """
         _ = law, stamp
         for b in prange(x.shape[0]):
             model = model_class(model_theta[b], model_fv, model_fs)
@@ -205,7 +211,7 @@ def _make_run_batch(law: int, model_class: type, plant_class: type, stamp: int) 
             s, k, r = run_one(
                 model, plant, Kp, Kd, Q, cpar[b], rho_law, kp_gain, kd_gain, refs, dt, substeps,
                 bound, log_every, late_start, tolerance, x[b], series[b], signals[b], acc[b],
-                True, vectors[b], matrices[b], stages[b], work[b],
+                with_metrics, vectors[b], matrices[b], stages[b], work[b],
             )  # fmt: skip
             status[b] = s
             last[b] = k
