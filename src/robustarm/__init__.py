@@ -46,6 +46,7 @@ if TYPE_CHECKING:
     from robustarm.simulate import SimulationOptions, run_simulation, simulate
     from robustarm.trajectories import Hold, Quintic, Reference, Sinusoid, seed_reference
     from robustarm.workflows.run import run_experiment
+    from robustarm.workflows.tune import load_tuning, tune
 
 __version__ = "0.1.0"
 
@@ -83,6 +84,8 @@ _HOMES: dict[str, str] = {
     "Sinusoid": "robustarm.trajectories",
     "seed_reference": "robustarm.trajectories",
     "run_experiment": "robustarm.workflows.run",
+    "load_tuning": "robustarm.workflows.tune",
+    "tune": "robustarm.workflows.tune",
 }
 
 # Literal, for linters and type checkers; tests/test_face.py checks it names _HOMES' keys.
@@ -115,11 +118,13 @@ __all__ = [
     "forward_dynamics",
     "inverse_dynamics",
     "load_experiment",
+    "load_tuning",
     "lyapunov_matrix",
     "run_experiment",
     "run_simulation",
     "seed_reference",
     "simulate",
+    "tune",
 ]
 
 

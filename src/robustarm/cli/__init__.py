@@ -9,6 +9,7 @@ command                            module
 ``campaign`` (and ``summary``)     :mod:`robustarm.cli.campaign`
 ``animate``, ``report``            :mod:`robustarm.cli.view`
 ``identify``, ``excite``           :mod:`robustarm.cli.identify`
+``tune``                           :mod:`robustarm.cli.tune`
 ``bench``                          :mod:`robustarm.cli.bench`
 =================================  ==============================================
 
@@ -26,7 +27,7 @@ import sys
 from collections.abc import Sequence
 
 from robustarm import __version__
-from robustarm.cli import bench, campaign, experiment, identify, study, view
+from robustarm.cli import bench, campaign, experiment, identify, study, tune, view
 from robustarm.config import ConfigError
 
 EXIT_BAD_INPUT = 2
@@ -37,6 +38,7 @@ REGISTRATIONS = (
     campaign.register,
     view.register,
     identify.register,
+    tune.register,
     bench.register,
 )
 

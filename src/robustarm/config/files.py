@@ -38,8 +38,15 @@ def apply_override(table: dict[str, Any], assignment: str) -> None:
             ) from None
         value = text.strip()
     parts = key.split(".")
-    node = table
+    node: Any = table
     for i, part in enumerate(parts[:-1]):
+        if isinstance(node, list):
+            # An entry of an array of tables by its index (model.changes.0.value): what a
+            # campaign or tuning file samples in a list such as a tree's changes.
+            node = node[_index(node, part, key, parts[:i])]
+            if not isinstance(node, dict):
+                raise ConfigError(f"--set {key}: {'.'.join(parts[: i + 1])} is not a table")
+            continue
         rest = ".".join(parts[i:])
         if rest in node:
             # A key written quoted with dots in it, as a campaign's grid axes are
@@ -47,10 +54,23 @@ def apply_override(table: dict[str, Any], assignment: str) -> None:
             node[rest] = value
             return
         child = node.setdefault(part, {})
-        if not isinstance(child, dict):
+        if not isinstance(child, dict | list):
             raise ConfigError(f"--set {key}: {'.'.join(parts[: i + 1])} is not a table")
         node = child
+    if isinstance(node, list):
+        node[_index(node, parts[-1], key, parts[:-1])] = value
+        return
     node[parts[-1]] = value
+
+
+def _index(items: list[Any], part: str, key: str, above: list[str]) -> int:
+    """The index ``part`` names in the array ``items`` (at ``above``), or ConfigError."""
+    if not part.isdigit() or int(part) >= len(items):
+        raise ConfigError(
+            f"--set {key}: {'.'.join(above)} is an array of {len(items)} entries; expected an "
+            f"index 0 to {len(items) - 1} after it, got {part!r}"
+        )
+    return int(part)
 
 
 # Names become folder names (run folders inside --out), so they are plain file names.

@@ -18,6 +18,8 @@ def _describe(annotation: Any) -> str:
     origin = typing.get_origin(annotation)
     if annotation is float:
         return "a number"
+    if annotation is bool:
+        return "true or false"
     if annotation is int:
         return "an integer"
     if annotation is str:
@@ -90,6 +92,10 @@ def _value(annotation: Any, value: Any, path: str) -> Any:
         raise ConfigError(f"{path} = {shown(value)}: expected {_describe(annotation)}")
     if annotation is float:
         return _number(value, path)
+    if annotation is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{path} = {shown(value)}: expected true or false")
+        return value
     if annotation is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{path} = {shown(value)}: expected an integer")

@@ -1,0 +1,217 @@
+"""``robustarm tune``: read and check a tuning file, run its study, re-evaluate, write DIR.
+
+::
+
+    from robustarm.workflows.tune import load_tuning, tune
+
+    tuning = load_tuning("two_link.toml")        # checked: nothing made or run yet
+    outcome = tune(tuning, Path("out/t"))        # DIR/study.sqlite, tuning.json, best.toml
+    outcome.report["best"]["holdout"]["metrics"]["late_max_error"]["p95"]
+
+Order of work: everything that can be wrong with the file is found before DIR is made (the
+uncertainty campaign expanded and checked, the starting design and every parameter at both
+ends of its range built); then the study runs its trials; then the starting design is scored
+on the tuning plants, and it and the best design on the hold-out plants; then the outputs are
+written (:mod:`robustarm.workflows.tune.write`). A second process on the same DIR with
+``resume=True`` joins the study; whichever finishes last writes the outputs it saw.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from robustarm.config import ConfigError
+from robustarm.output.folders import prepare_output_root
+from robustarm.workflows.campaign.grid import expand
+from robustarm.workflows.campaign.resolved import Campaign
+from robustarm.workflows.tune import space
+from robustarm.workflows.tune.plants import (
+    HOLDOUT_OFFSET,
+    Evaluation,
+    PlantSet,
+    build_all,
+    coverage,
+    design_configs,
+    evaluate,
+)
+from robustarm.workflows.tune.schema import TuningFile, read_tuning_file
+from robustarm.workflows.tune.scoring import Score, score
+
+STUDY_FILE = "study.sqlite"
+
+
+@dataclass(frozen=True)
+class Tuning:
+    """A tuning file resolved: its campaign's point(s), the arm's joints, the starting design's
+    values of the parameters (None where not expressible) and whether runs are compiled."""
+
+    file: TuningFile
+    campaign: Campaign
+    joints: int
+    start: dict[str, Any] | None
+    compiled: bool
+
+    def plants(self, *, holdout: bool = False, size: int | None = None) -> PlantSet:
+        if holdout:
+            return PlantSet(self.campaign, HOLDOUT_OFFSET, size or self.file.holdout)
+        return PlantSet(self.campaign, 0, size or self.file.samples)
+
+    def design(self, params: dict[str, Any] | None) -> list[tuple[str, Any]]:
+        """The overrides of a design (None: the starting design, no overrides)."""
+        return [] if params is None else space.overrides(self.file.parameters, params, self.joints)
+
+
+def load_tuning(path: str | Path, overrides: Sequence[str] = ()) -> Tuning:
+    """Read and check a tuning file; ConfigError says what is wrong and where."""
+    file = read_tuning_file(path, tuple(overrides))
+    where = str(path)
+    try:
+        campaign = expand(file.campaign)
+        one = PlantSet(campaign, 0, 1)
+        start_runs = build_all(design_configs(one, []))
+        joints = start_runs[0].plant.n
+        for end, design in zip(
+            ("low", "high"), space.ends(file.parameters, joints), strict=True
+        ):
+            try:
+                build_all(design_configs(one, space.overrides(file.parameters, design, joints)))
+            except ConfigError as exc:
+                raise ConfigError(
+                    f"parameters: every parameter at the {end} end of its range gives an invalid "
+                    f"experiment ({exc}); narrow the ranges"
+                ) from None
+        metrics = {o.metric for o in file.objectives} | {c.metric for c in file.constraints}
+        if "rho_final" in metrics and start_runs[0].config.controller.type != "robust":
+            raise ConfigError("metric 'rho_final': only the robust law has a ρ")
+        for c in file.constraints:
+            if isinstance(c.max, tuple) and len(c.max) != joints:
+                raise ConfigError(
+                    f"constraints.max = {list(c.max)}: {len(c.max)} bounds for a {joints}-joint "
+                    "arm"
+                )
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    start = space.start(file.parameters, campaign.points[0].table, joints)
+    return Tuning(file, campaign, joints, start, coverage(start_runs[0]))
+
+
+@dataclass(frozen=True)
+class TuneOutcome:
+    folder: Path
+    report: dict[str, Any]
+    trials_run: int
+
+
+def _progress(tuning: Tuning, study: Any) -> Any:
+    from tqdm import tqdm
+
+    from robustarm.workflows.tune.study import best_trials
+
+    bar = tqdm(total=tuning.file.trials, desc="tune", unit="trial", disable=None, leave=False)
+
+    def update(study: Any) -> None:
+        from robustarm.workflows.tune.study import counted
+
+        bar.n = min(counted(study), tuning.file.trials)
+        best = best_trials(study)
+        if best:
+            bar.set_postfix_str(f"best {best[0].values[0]:.4g} (trial {best[0].number})")
+        bar.refresh()
+
+    return bar, update
+
+
+def tune(
+    tuning: Tuning | str | Path,
+    out: str | Path,
+    *,
+    resume: bool = False,
+    threads: int | None = None,
+    trials: int | None = None,
+    timeout: float | None = None,
+    quiet: bool = False,
+) -> TuneOutcome:
+    """Run the tuning's study into ``out`` and write its outputs (``tuning``: a loaded
+    :class:`Tuning`, or a tuning file's path, loaded and checked first).
+
+    resume : continue (or join) the study in ``out``; threads : numba threads a batch (default:
+    every core); trials / timeout : override the file's budget (a resumed study's budget may
+    grow this way).
+    """
+    from robustarm.workflows.tune.study import (
+        fingerprint,
+        make_sampler,
+        open_study,
+        run_trials,
+    )
+    from robustarm.workflows.tune.write import write_outputs
+
+    if not isinstance(tuning, Tuning):
+        tuning = load_tuning(tuning)
+    out = Path(out)
+    file = tuning.file
+    threads = threads or os.cpu_count() or 1
+    prepare_output_root(out)
+    sampler = make_sampler(file.sampler, file.seed, bool(file.constraints), tuning.start)
+    directions = [o.direction for o in file.objectives]
+    study = open_study(
+        out / STUDY_FILE,
+        resume=resume,
+        recorded_as=fingerprint(file.text),
+        directions=directions,
+        sampler=sampler,
+    )
+    if not quiet and not tuning.compiled:
+        print(
+            "robustarm tune: this experiment's law or model is outside the compiled engine's "
+            "coverage; its runs go through the reference loop (slower)",
+            file=sys.stderr,
+        )
+    if not study.trials and tuning.start is not None:
+        if space.within(file.parameters, tuning.start, tuning.joints):
+            study.enqueue_trial(tuning.start)  # the first trial is the starting design
+    plants = tuning.plants()
+
+    def objective(params: dict[str, Any]) -> tuple[list[float], list[float]]:
+        s = score(evaluate(plants, tuning.design(params), threads=threads), file.objectives,
+                  file.constraints)  # fmt: skip
+        return s.values, s.violations
+
+    started = time.monotonic()
+    bar, update = _progress(tuning, study) if not quiet else (None, lambda study: None)
+    try:
+        ran = run_trials(
+            study,
+            lambda trial: space.suggest_all(file.parameters, trial, tuning.joints),
+            objective,
+            budget=trials or file.trials,
+            timeout=timeout if timeout is not None else file.timeout,
+            cma=file.sampler == "cmaes",
+            on_trial=update,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    elapsed = time.monotonic() - started
+    report = write_outputs(tuning, study, out, threads=threads, elapsed=elapsed, quiet=quiet)
+    return TuneOutcome(folder=out, report=report, trials_run=ran)
+
+
+def score_design(tuning: Tuning, experiment: str | Path | None = None, *,
+                 holdout: bool = False, threads: int = 1) -> Score:  # fmt: skip
+    """The objectives and constraints of a design on the tuning (or hold-out) plants: the
+    starting design, or an experiment file (e.g. DIR/best.toml) put in the base's place."""
+    plants = tuning.plants(holdout=holdout)
+    if experiment is not None:
+        base = Path(experiment).resolve()
+        campaign = expand(dataclasses.replace(tuning.file.campaign, base=str(base)))
+        plants = PlantSet(campaign, plants.first, plants.size)
+    ev: Evaluation = evaluate(plants, [], threads=threads)
+    return score(ev, tuning.file.objectives, tuning.file.constraints)
