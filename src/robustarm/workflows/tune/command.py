@@ -159,7 +159,7 @@ def tune(
     file = tuning.file
     threads = threads or os.cpu_count() or 1
     prepare_output_root(out)
-    sampler = make_sampler(file.sampler, file.seed, bool(file.constraints), tuning.start)
+    sampler = make_sampler(file.sampler, file.seed, tuning.start)
     directions = [o.direction for o in file.objectives]
     study = open_study(
         out / STUDY_FILE,

@@ -67,6 +67,19 @@ def lookup(table: dict[str, Any], key: str) -> Any:
     return node
 
 
+def schema_default(table: dict[str, Any], key: str) -> float | None:
+    """The number the experiment means at ``key`` where its file does not set it (the
+    schema's default: rho.leakage = 0), read as the campaign reads a nominal value."""
+    from robustarm.config import ExperimentConfig, parse_section
+    from robustarm.workflows.campaign.sampling import nominal
+
+    try:
+        config: ExperimentConfig = parse_section(ExperimentConfig, table)
+    except ConfigError:
+        return None
+    return nominal(config, key)
+
+
 def _diagonal(value: Any, n: int) -> list[float] | None:
     """A gain's diagonal: (n,) as given, or the diagonal of a diagonal (n, n) matrix."""
     if isinstance(value, int | float) and not isinstance(value, bool):
@@ -117,6 +130,8 @@ class FloatParameter:
 
     def start(self, table: dict[str, Any], n: int) -> dict[str, Any] | None:
         value = lookup(table, self.target)
+        if value is None and not self.per_joint:
+            value = schema_default(table, self.target)
         value = self.default if value is None else value
         values = _diagonal(value, n) if self.per_joint else ([value] if _numbers(value) else None)
         if values is None:

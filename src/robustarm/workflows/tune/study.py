@@ -10,7 +10,7 @@ double it. Trials of a process that was killed stay "running" until their heartb
 
 Samplers: TPE (default), CMA-ES (``cmaes``), NSGA-II (default for several objectives), random;
 each seeded with the file's seed, so one process from the same file repeats the same trials.
-TPE and NSGA-II take the constraints directly; CMA-ES does not, so an infeasible trial's value
+TPE and NSGA-II read the constraints each trial sets; CMA-ES does not, so an infeasible trial's value
 is penalised there (:func:`penalised`), which keeps it from being chosen as the next mean.
 A trial whose design is not a valid experiment (outside a law's domain) is failed, not fatal.
 """
@@ -18,6 +18,8 @@ A trial whose design is not a valid experiment (outside a law's domain) is faile
 from __future__ import annotations
 
 import hashlib
+import os
+import socket
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -34,6 +36,17 @@ HEARTBEAT_S = 10  # a running trial's heartbeat; stale (failed) after GRACE_S wi
 GRACE_S = 30
 CONSTRAINTS = "constraints"  # the trial attribute holding the constraint violations
 PENALTY = 1e6  # CMA-ES: an infeasible trial's value is PENALTY · (1 + violation)
+
+
+def import_optuna() -> Any:
+    """Optuna, or ConfigError saying how to install it (it is the ``tune`` extra)."""
+    try:
+        import optuna
+    except ImportError:
+        raise ConfigError(
+            'robustarm tune needs Optuna: pip install "robustarm[tune]" (optuna, cmaes)'
+        ) from None
+    return optuna
 
 
 def quiet_optuna() -> None:
@@ -58,20 +71,19 @@ def _constraints(trial: optuna.trial.FrozenTrial) -> list[float]:
     return list(trial.user_attrs.get(CONSTRAINTS, [BIG]))
 
 
-def make_sampler(name: str, seed: int, constrained: bool, x0: dict[str, Any] | None) -> Any:
-    import optuna
-
-    constraints = _constraints if constrained else None
+def make_sampler(name: str, seed: int, x0: dict[str, Any] | None) -> Any:
+    """The named sampler, seeded; TPE and NSGA-II read the constraints each trial sets
+    (``Trial.set_constraint``)."""
+    optuna = import_optuna()
+    quiet_optuna()
     if name == "tpe":
-        return optuna.samplers.TPESampler(
-            seed=seed, constraints_func=constraints, multivariate=True, group=True
-        )
+        return optuna.samplers.TPESampler(seed=seed, multivariate=True, group=True)
     if name == "cmaes":
         return optuna.samplers.CmaEsSampler(
             x0=x0, seed=seed, warn_independent_sampling=False, restart_strategy=None
         )
     if name == "nsga2":
-        return optuna.samplers.NSGAIISampler(seed=seed, constraints_func=constraints)
+        return optuna.samplers.NSGAIISampler(seed=seed)
     return optuna.samplers.RandomSampler(seed=seed)
 
 
@@ -89,8 +101,7 @@ def open_study(
 ) -> optuna.Study:
     """Create the study in ``path`` (refused if one is there) or, with ``resume``, load it
     (refused if it was made from another tuning file)."""
-    import optuna
-
+    optuna = import_optuna()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     quiet_optuna()
     exists = path.is_file()
@@ -99,12 +110,7 @@ def open_study(
             f"--out {path.parent}: holds a tuning study already ({path.name}); pass --resume to "
             "continue it (or join it from another process), or choose a new folder"
         )
-    storage = optuna.storages.RDBStorage(
-        f"sqlite:///{path}",
-        heartbeat_interval=HEARTBEAT_S,
-        grace_period=GRACE_S,
-        engine_kwargs={"connect_args": {"timeout": 120}},
-    )
+    storage = _storage(path)
     study = optuna.create_study(
         storage=storage,
         study_name=STUDY_NAME,
@@ -121,6 +127,27 @@ def open_study(
             "values); choose a new folder, or resume with the same file"
         )
     return study
+
+
+def _storage(path: Path) -> Any:
+    """The study's SQLite storage; a second process that opens a new file while the first is
+    still creating its tables sees them half made, and tries again."""
+    import sqlalchemy.exc
+
+    optuna = import_optuna()
+    for attempt in range(5):
+        try:
+            return optuna.storages.RDBStorage(
+                f"sqlite:///{path}",
+                heartbeat_interval=HEARTBEAT_S,
+                grace_period=GRACE_S,
+                engine_kwargs={"connect_args": {"timeout": 120}},
+            )
+        except sqlalchemy.exc.OperationalError:
+            if attempt == 4:
+                raise
+            time.sleep(1.0)
+    raise AssertionError("unreachable")
 
 
 Evaluate = Callable[[dict[str, Any]], tuple[list[float], list[float]]]
@@ -154,6 +181,7 @@ def run_trials(
         if timeout is not None and time.monotonic() - started >= timeout:
             break
         trial = study.ask()
+        trial.set_user_attr("process", f"{socket.gethostname()}:{os.getpid()}")
         try:
             params = suggest(trial)
             values, violations = evaluate(params)
@@ -162,6 +190,8 @@ def run_trials(
             study.tell(trial, state=optuna.trial.TrialState.FAIL)
         else:
             trial.set_user_attr(CONSTRAINTS, violations)
+            for i, violation in enumerate(violations):
+                trial.set_constraint(f"constraint_{i}", violation)
             told = penalised(values, violations) if cma else values
             study.tell(trial, [min(v, BIG) if v == v else BIG for v in told])
         ran += 1

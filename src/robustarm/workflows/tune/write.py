@@ -24,8 +24,8 @@ from robustarm.output.folders import write_marker
 from robustarm.workflows.campaign.overrides import apply
 from robustarm.workflows.tune.objective import plant_values
 from robustarm.workflows.tune.plants import evaluate
-from robustarm.workflows.tune.scoring import holdout_report, score
-from robustarm.workflows.tune.study import CONSTRAINTS, best_trials, counted
+from robustarm.workflows.tune.scoring import Score, holdout_report, score
+from robustarm.workflows.tune.study import CONSTRAINTS, best_trials, counted, feasible
 
 if TYPE_CHECKING:
     import optuna
@@ -75,10 +75,17 @@ def _trials(study: optuna.Study) -> dict[str, Any]:
     }
 
 
-def _design_part(tuning: Tuning, params: dict[str, Any] | None, threads: int) -> tuple[dict[str, Any], Any]:
+def _design_part(
+    tuning: Tuning, params: dict[str, Any] | None, threads: int, trial: Any = None
+) -> tuple[dict[str, Any], Any]:
+    """A design's part of tuning.json and its hold-out evaluation. Its tuning-plant score is
+    the trial's own where it is one (the same plants, the same runs), else simulated."""
     file = tuning.file
-    tuned = score(evaluate(tuning.plants(), tuning.design(params), threads=threads),
-                  file.objectives, file.constraints)  # fmt: skip
+    if trial is not None:
+        tuned = Score(list(trial.values), list(trial.user_attrs.get(CONSTRAINTS, [])))
+    else:
+        tuned = score(evaluate(tuning.plants(), tuning.design(params), threads=threads),
+                      file.objectives, file.constraints)  # fmt: skip
     held = evaluate(tuning.plants(holdout=True), tuning.design(params), threads=threads)
     part = {
         "params": params,
@@ -126,6 +133,38 @@ def _summary(tuning: Tuning, report: dict[str, Any]) -> str:
     return "\n".join([*lines, *rows, "", f"Best design (trial {report['best_trial']}): {params}.", ""])
 
 
+VERIFY = 5  # candidates re-run on the hold-out plants, at most, to find one meeting "every"
+
+
+def _every(part: dict[str, Any], tuning: Tuning) -> bool:
+    """Whether the design meets, on every hold-out plant, each constraint marked "every"."""
+    held = part["holdout"]["constraints"]
+    return all(h["met"] for h, c in zip(held, tuning.file.constraints, strict=True) if c.at == "every")
+
+
+def _verified(tuning: Tuning, study: optuna.Study, front: list[Any], threads: int) -> Any:
+    """The best feasible trial that also meets every "every" constraint on the hold-out
+    plants, trying the feasible trials in order of score (at most VERIFY of them); the best
+    one, flagged by its hold-out report, where none does. None without a feasible trial."""
+    import optuna
+
+    if not front:
+        return None
+    if tuning.file.multi_objective:
+        ranked = front
+    else:
+        sign = 1 if tuning.file.objectives[0].direction == "minimize" else -1
+        done = study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
+        ranked = sorted((t for t in done if feasible(t)), key=lambda t: (sign * t.values[0], t.number))
+    first = None
+    for trial in ranked[:VERIFY]:
+        part = _design_part(tuning, trial.params, threads, trial)
+        if _every(part[0], tuning) or not any(c.at == "every" for c in tuning.file.constraints):
+            return trial, part
+        first = first or (trial, part)
+    return first
+
+
 def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: int,
                   elapsed: float, quiet: bool) -> dict[str, Any]:  # fmt: skip
     """Score the start and the best, write every output file; returns tuning.json's content."""
@@ -147,16 +186,18 @@ def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: in
         "trials": _trials(study),
         "compiled": tuning.compiled,
         "elapsed_s": round(elapsed, 2),
-        "best_trial": front[0].number if front else None,
-        "best_params": front[0].params if front else None,
+        "best_trial": None,
+        "best_params": None,
         "start": start,
         "best": None,
     }
     best_held = None
     written = ["tuning.json", "tuning.toml", "summary.md", "study.sqlite"]
-    if front:
-        report["best"], best_held = _design_part(tuning, front[0].params, threads)
-        _write(out / "best.toml", best_experiment(tuning, front[0].params))
+    chosen = _verified(tuning, study, front, threads)
+    if chosen is not None:
+        trial, (report["best"], best_held) = chosen
+        report["best_trial"], report["best_params"] = trial.number, trial.params
+        _write(out / "best.toml", best_experiment(tuning, trial.params))
         written.append("best.toml")
     if file.multi_objective:
         report["pareto"] = [{"trial": t.number, "values": t.values, "params": t.params} for t in front]
