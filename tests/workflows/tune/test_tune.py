@@ -67,7 +67,7 @@ def tuned(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
 
 
 def test_contract(tuned: tuple[Path, dict]) -> None:
-    folder, report = tuned
+    folder, _report = tuned
     out = folder / "out"
     for name in ("tuning.json", "best.toml", "study.sqlite"):
         assert (out / name).is_file(), name

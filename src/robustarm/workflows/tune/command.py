@@ -65,7 +65,11 @@ class Tuning:
 
     def design(self, params: dict[str, Any] | None) -> list[tuple[str, Any]]:
         """The overrides of a design (None: the starting design, no overrides)."""
-        return [] if params is None else space.overrides(self.file.parameters, params, self.joints)
+        if params is None:
+            return []
+        return space.overrides(
+            self.file.parameters, params, self.joints, self.campaign.points[0].table
+        )
 
 
 def load_tuning(path: str | Path, overrides: Sequence[str] = ()) -> Tuning:
@@ -77,11 +81,12 @@ def load_tuning(path: str | Path, overrides: Sequence[str] = ()) -> Tuning:
         one = PlantSet(campaign, 0, 1)
         start_runs = build_all(design_configs(one, []))
         joints = start_runs[0].plant.n
-        for end, design in zip(
-            ("low", "high"), space.ends(file.parameters, joints), strict=True
-        ):
+        for end, design in zip(("low", "high"), space.ends(file.parameters, joints), strict=True):
             try:
-                build_all(design_configs(one, space.overrides(file.parameters, design, joints)))
+                design_overrides = space.overrides(
+                    file.parameters, design, joints, campaign.points[0].table
+                )
+                build_all(design_configs(one, design_overrides))
             except ConfigError as exc:
                 raise ConfigError(
                     f"parameters: every parameter at the {end} end of its range gives an invalid "
@@ -93,8 +98,7 @@ def load_tuning(path: str | Path, overrides: Sequence[str] = ()) -> Tuning:
         for c in file.constraints:
             if isinstance(c.max, tuple) and len(c.max) != joints:
                 raise ConfigError(
-                    f"constraints.max = {list(c.max)}: {len(c.max)} bounds for a {joints}-joint "
-                    "arm"
+                    f"constraints.max = {list(c.max)}: {len(c.max)} bounds for a {joints}-joint arm"
                 )
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None
@@ -174,9 +178,13 @@ def tune(
             "coverage; its runs go through the reference loop (slower)",
             file=sys.stderr,
         )
-    if not study.trials and tuning.start is not None:
-        if space.within(file.parameters, tuning.start, tuning.joints):
-            study.enqueue_trial(tuning.start)  # the first trial is the starting design
+    start = tuning.start
+    if (
+        not study.trials
+        and start is not None
+        and space.within(file.parameters, start, tuning.joints)
+    ):
+        study.enqueue_trial(start)  # the first trial is the starting design
     plants = tuning.plants()
 
     def objective(params: dict[str, Any]) -> tuple[list[float], list[float]]:

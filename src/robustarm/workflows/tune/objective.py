@@ -81,8 +81,12 @@ def plant_values(
         )
     values = np.asarray(metrics[metric], dtype=float)
     if values.ndim == 2:
-        reduce = {"max": np.max, "sum": np.sum, "mean": np.mean}[joints]
-        values = reduce(values, axis=1)
+        if joints == "sum":
+            values = np.sum(values, axis=1)
+        elif joints == "mean":
+            values = np.mean(values, axis=1)
+        else:
+            values = np.max(values, axis=1)
     bad = np.asarray(diverged, dtype=bool) | ~np.isfinite(values)
     if metric == "settling_time":  # NaN = never settled: as bad as a divergence
         bad = np.asarray(diverged, dtype=bool) | np.isnan(values)

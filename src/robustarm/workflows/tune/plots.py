@@ -32,7 +32,7 @@ def _save(fig: Figure, path: Path) -> str:
     return path.name
 
 
-def _log_ok(values: Array) -> bool:
+def _log_ok(values: Array | list[float]) -> bool:
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     return bool(v.size) and bool(np.all(v > 0)) and float(v.max() / v.min()) > 20
@@ -51,7 +51,9 @@ def score_figure(study: optuna.Study, objective: Objective, folder: Path) -> str
     if bad:
         ax.plot([t.number for t in bad], [min(t.values[0], 1e30) for t in bad], "x", ms=3,
                 color=OKABE_ITO[5], label="infeasible (constraint not met)")  # fmt: skip
-    failed = [t for t in study.get_trials(deepcopy=False) if t.state == optuna.trial.TrialState.FAIL]
+    failed = [
+        t for t in study.get_trials(deepcopy=False) if t.state == optuna.trial.TrialState.FAIL
+    ]
     sign = 1 if objective.direction == "minimize" else -1
     best, line = np.inf, []
     for t in sorted(ok, key=lambda t: t.number):
@@ -79,7 +81,7 @@ def pareto_figure(study: optuna.Study, objectives: list[Objective], front: list[
     pts = sorted((t.values[0], t.values[1]) for t in front)
     if pts:
         ax.plot(*zip(*pts, strict=True), "-o", ms=4, color=OKABE_ITO[0], label="Pareto front")
-    for axis, o, values in ((ax.xaxis, objectives[0], [p[0] for p in pts]),
+    for axis, o, _values in ((ax.xaxis, objectives[0], [p[0] for p in pts]),
                             (ax.yaxis, objectives[1], [p[1] for p in pts])):  # fmt: skip
         unit = METRICS[o.metric][1]
         axis.set_label_text(f"{o.statistic} {o.metric}" + (f" [{unit}]" if unit else ""))

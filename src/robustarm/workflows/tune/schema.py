@@ -165,7 +165,7 @@ def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> T
     twice_named = sorted({s for s in names if names.count(s) > 1})
     if twice_named:
         raise ConfigError(
-            f"parameters: two parameters are named {twice_named[0]!r}; give one a name = \"...\""
+            f'parameters: two parameters are named {twice_named[0]!r}; give one a name = "..."'
         )
     source = _uncertainty(settings, folder)
     base = settings.base or (source.base if source else "")
@@ -237,7 +237,9 @@ def read_tuning_file(path: str | Path, overrides: tuple[str, ...] = ()) -> Tunin
     for assignment in overrides:
         apply_override(table, assignment)
     if overrides:
-        text += "\n# Overridden on the command line:\n" + "".join(f"# --set {a}\n" for a in overrides)
+        text += "\n# Overridden on the command line:\n" + "".join(
+            f"# --set {a}\n" for a in overrides
+        )
     try:
         tuning = parse_tuning(table, folder=path.resolve().parent, default_name=path.stem)
     except ConfigError as exc:

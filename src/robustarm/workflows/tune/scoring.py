@@ -63,7 +63,10 @@ def metric_stats(evaluation: Evaluation) -> dict[str, Any]:
     for name, (per_joint, unit) in METRICS.items():
         if name != "diverged" and name not in evaluation.metrics:
             continue
-        entry: dict[str, Any] = {"unit": unit, **_stats(plant_values(evaluation.metrics, diverged, name))}
+        entry: dict[str, Any] = {
+            "unit": unit,
+            **_stats(plant_values(evaluation.metrics, diverged, name)),
+        }
         if per_joint:
             columns = np.asarray(evaluation.metrics[name], dtype=float)
             columns = np.where(diverged[:, None] | ~np.isfinite(columns), np.inf, columns)
@@ -78,7 +81,7 @@ def holdout_report(
 ) -> dict[str, Any]:
     """What tuning.json says of a design on the hold-out plants."""
     s = score(evaluation, objectives, constraints)
-    holds = []
+    holds: list[dict[str, Any]] = []
     for c in constraints:
         values, bound = c.per_plant(evaluation.metrics, evaluation.diverged)
         holds.append(

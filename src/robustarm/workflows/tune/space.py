@@ -67,6 +67,13 @@ def lookup(table: dict[str, Any], key: str) -> Any:
     return node
 
 
+def _value_at(table: dict[str, Any], key: str) -> float | None:
+    value = lookup(table, key)
+    if value is None:
+        value = schema_default(table, key)
+    return float(value) if _numbers(value) else None
+
+
 def schema_default(table: dict[str, Any], key: str) -> float | None:
     """The number the experiment means at ``key`` where its file does not set it (the
     schema's default: rho.leakage = 0), read as the campaign reads a nominal value."""
@@ -101,7 +108,10 @@ def _numbers(value: Any) -> bool:
 @dataclass(frozen=True)
 class FloatParameter:
     """default : the value the experiment means where it does not set ``target`` (the start's
-    value then; e.g. rho_max: no bound, so the high end of its range)."""
+    value then; e.g. rho_max: no bound, so the high end of its range). times : another dotted
+    key; the value written is the tuned value times that key's value in the design (a tuned
+    parameter listed before this one) or the base: ``target = "controller.rho.rho_max"``,
+    ``times = "controller.epsilon"`` tunes ρ_max/ε, the largest gain of the boundary layer."""
 
     type: Literal["float"]
     target: str
@@ -111,6 +121,7 @@ class FloatParameter:
     per_joint: bool = False
     name: str = ""
     default: float | None = None
+    times: str = ""
 
     def __post_init__(self) -> None:
         _range(self.low, self.high, self.log, f"parameter {self.target}")
@@ -134,8 +145,13 @@ class FloatParameter:
             value = schema_default(table, self.target)
         value = self.default if value is None else value
         values = _diagonal(value, n) if self.per_joint else ([value] if _numbers(value) else None)
-        if values is None:
+        if values is None or not all(_numbers(v) for v in values):
             return None
+        if self.times:
+            factor = _value_at(table, self.times)
+            if not factor:
+                return None
+            values = [float(v) / factor for v in values if v is not None]
         return dict(zip(_names(self.stem(), self.per_joint, n), values, strict=True))
 
 
@@ -230,9 +246,7 @@ class NaturalParameter:
     def suggest(self, trial: Suggest, n: int) -> dict[str, Any]:
         w, z = self._stems()
         out = {}
-        for kw, kz in zip(
-            _names(w, self.per_joint, n), _names(z, self.per_joint, n), strict=True
-        ):
+        for kw, kz in zip(_names(w, self.per_joint, n), _names(z, self.per_joint, n), strict=True):
             out[kw] = trial.suggest_float(kw, *self.omega_n, log=True)
             out[kz] = trial.suggest_float(kz, *self.zeta, log=True)
         return out
@@ -339,9 +353,30 @@ def suggest_all(parameters: Sequence[Parameter], trial: Suggest, n: int) -> dict
     return out
 
 
-def overrides(parameters: Sequence[Parameter], params: dict[str, Any], n: int) -> list[Override]:
-    """The experiment overrides a design ``params`` (name → value) stands for."""
-    return [o for p in parameters for o in p.overrides(params, n)]
+def overrides(
+    parameters: Sequence[Parameter],
+    params: dict[str, Any],
+    n: int,
+    base: dict[str, Any] | None = None,
+) -> list[Override]:
+    """The experiment overrides a design ``params`` (name → value) stands for; ``base`` : the
+    base experiment's table, where a ``times`` key not tuned before is read."""
+    out: list[Override] = []
+    for p in parameters:
+        pairs = p.overrides(params, n)
+        if isinstance(p, FloatParameter) and p.times:
+            factor = dict(out).get(p.times)
+            if factor is None and base is not None:
+                factor = _value_at(base, p.times)
+            if not _numbers(factor):
+                raise ConfigError(
+                    f"parameter {p.target}: times = {p.times!r} is not a number in the design "
+                    "(a float parameter listed before this one) or the base experiment"
+                )
+            pairs = [(k, [x * factor for x in v] if isinstance(v, list) else v * factor)
+                     for k, v in pairs]  # fmt: skip
+        out += pairs
+    return out
 
 
 def ends(parameters: Sequence[Parameter], n: int) -> list[dict[str, Any]]:

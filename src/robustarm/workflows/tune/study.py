@@ -10,8 +10,9 @@ double it. Trials of a process that was killed stay "running" until their heartb
 
 Samplers: TPE (default), CMA-ES (``cmaes``), NSGA-II (default for several objectives), random;
 each seeded with the file's seed, so one process from the same file repeats the same trials.
-TPE and NSGA-II read the constraints each trial sets; CMA-ES does not, so an infeasible trial's value
-is penalised there (:func:`penalised`), which keeps it from being chosen as the next mean.
+TPE and NSGA-II read the constraints each trial sets; CMA-ES does not, so an infeasible
+trial's value is penalised there (:func:`penalised`), which keeps it from being chosen as the
+next mean.
 A trial whose design is not a valid experiment (outside a law's domain) is failed, not fatal.
 """
 
@@ -21,7 +22,7 @@ import hashlib
 import os
 import socket
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -97,7 +98,7 @@ def penalised(values: list[float], violations: list[float]) -> list[float]:
 
 
 def open_study(
-    path: Path, *, resume: bool, recorded_as: str, directions: list[str], sampler: Any
+    path: Path, *, resume: bool, recorded_as: str, directions: Sequence[str], sampler: Any
 ) -> optuna.Study:
     """Create the study in ``path`` (refused if one is there) or, with ``resume``, load it
     (refused if it was made from another tuning file)."""
@@ -114,7 +115,7 @@ def open_study(
     study = optuna.create_study(
         storage=storage,
         study_name=STUDY_NAME,
-        directions=directions,
+        directions=list(directions),
         sampler=sampler,
         load_if_exists=True,
     )

@@ -50,10 +50,8 @@ def best_experiment(tuning: Tuning, params: dict[str, Any]) -> str:
     for key, value in tuning.design(params):
         apply(table, key, value, f"the design's {key}")
     config: ExperimentConfig = parse_section(ExperimentConfig, table)
-    notes = (
-        f"Tuned by robustarm tune ({tuning.file.name}): "
-        + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
-                    for k, v in params.items())  # fmt: skip
+    notes = f"Tuned by robustarm tune ({tuning.file.name}): " + ", ".join(
+        f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in params.items()
     )
     config = dataclasses.replace(config, name=f"{tuning.file.name}_best", notes=notes)
     return dump_experiment(config)
@@ -130,7 +128,9 @@ def _summary(tuning: Tuning, report: dict[str, Any]) -> str:
             rows.append(f"| hold-out p95 {name} | {fmt(sm['p95'])} | {fmt(bm['p95'])} |")
     rows.append(f"| hold-out diverged | {s['holdout']['diverged']} | {b['holdout']['diverged']} |")
     params = ", ".join(f"{k} = {fmt(v)}" for k, v in b["params"].items())
-    return "\n".join([*lines, *rows, "", f"Best design (trial {report['best_trial']}): {params}.", ""])
+    return "\n".join(
+        [*lines, *rows, "", f"Best design (trial {report['best_trial']}): {params}.", ""]
+    )
 
 
 VERIFY = 5  # candidates re-run on the hold-out plants, at most, to find one meeting "every"
@@ -139,7 +139,9 @@ VERIFY = 5  # candidates re-run on the hold-out plants, at most, to find one mee
 def _every(part: dict[str, Any], tuning: Tuning) -> bool:
     """Whether the design meets, on every hold-out plant, each constraint marked "every"."""
     held = part["holdout"]["constraints"]
-    return all(h["met"] for h, c in zip(held, tuning.file.constraints, strict=True) if c.at == "every")
+    return all(
+        h["met"] for h, c in zip(held, tuning.file.constraints, strict=True) if c.at == "every"
+    )
 
 
 def _verified(tuning: Tuning, study: optuna.Study, front: list[Any], threads: int) -> Any:
@@ -155,7 +157,9 @@ def _verified(tuning: Tuning, study: optuna.Study, front: list[Any], threads: in
     else:
         sign = 1 if tuning.file.objectives[0].direction == "minimize" else -1
         done = study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,))
-        ranked = sorted((t for t in done if feasible(t)), key=lambda t: (sign * t.values[0], t.number))
+        ranked = sorted(
+            (t for t in done if feasible(t)), key=lambda t: (sign * t.values[0], t.number)
+        )
     first = None
     for trial in ranked[:VERIFY]:
         part = _design_part(tuning, trial.params, threads, trial)
@@ -200,7 +204,9 @@ def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: in
         _write(out / "best.toml", best_experiment(tuning, trial.params))
         written.append("best.toml")
     if file.multi_objective:
-        report["pareto"] = [{"trial": t.number, "values": t.values, "params": t.params} for t in front]
+        report["pareto"] = [
+            {"trial": t.number, "values": t.values, "params": t.params} for t in front
+        ]
     _write(out / "tuning.json", json.dumps(report, indent=1) + "\n")
     _write(out / "tuning.toml", file.text)
     _write(out / "summary.md", _summary(tuning, report))
