@@ -203,3 +203,15 @@ def test_bad_files_one_line_exit_2_no_folder(
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and words in err, err
     assert not out.exists()
+
+
+def test_two_objectives_give_a_pareto_front(tmp_path: Path) -> None:
+    text = TINY.replace("trials = 4", 'trials = 4\nsampler = "nsga2"') + (
+        '[[objectives]]\nmetric = "torque_total_variation"\nstatistic = "p95"\n'
+    )
+    outcome = tune(_file(tmp_path, text), tmp_path / "out", threads=1, quiet=True)
+    front = outcome.report["pareto"]
+    assert front and (tmp_path / "out" / "pareto.png").is_file()
+    values = [tuple(p["values"]) for p in front]
+    for a in values:  # no member of the front dominates another
+        assert not any(b != a and b[0] <= a[0] and b[1] <= a[1] for b in values)

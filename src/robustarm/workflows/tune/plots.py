@@ -46,11 +46,11 @@ def score_figure(study: optuna.Study, objective: Objective, folder: Path) -> str
     ax = fig.subplots()
     ok = [t for t in done if feasible(t)]
     bad = [t for t in done if not feasible(t)]
-    ax.plot([t.number for t in ok], [t.values[0] for t in ok], "o", ms=3, color=OKABE_ITO[1],
+    ax.plot([t.number for t in ok], [t.values[0] for t in ok], "o", ms=3, color=OKABE_ITO[2],
             label="feasible trial")  # fmt: skip
     if bad:
         ax.plot([t.number for t in bad], [min(t.values[0], 1e30) for t in bad], "x", ms=3,
-                color=OKABE_ITO[5], label="infeasible (constraint not met)")  # fmt: skip
+                color="0.55", label="infeasible (constraint not met)")  # fmt: skip
     failed = [
         t for t in study.get_trials(deepcopy=False) if t.state == optuna.trial.TrialState.FAIL
     ]
@@ -113,7 +113,7 @@ def holdout_figure(start: Array | None, best: Array, objective: Objective, folde
                    size: int) -> str:  # fmt: skip
     fig = Figure(figsize=(6.4, 4.2), layout="constrained")
     ax = fig.subplots()
-    curves = [("start", start, OKABE_ITO[5]), ("tuned", best, OKABE_ITO[0])]
+    curves = [("start", start, OKABE_ITO[1]), ("tuned", best, OKABE_ITO[0])]
     for label, values, colour in curves:
         if values is None:
             continue
