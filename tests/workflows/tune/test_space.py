@@ -55,3 +55,18 @@ def test_override_indexes_an_array_of_tables() -> None:
     assert table["model"]["changes"] == [{"value": 1.2}, {"value": 0.9}]
     with pytest.raises(ConfigError, match="index 0 to 1"):
         apply_override(table, "model.changes.2.value=0.9")
+
+
+def test_shipped_tuning_files_read() -> None:
+    """Every shipped file parses (cheap); the two-link one is also fully checked and starts at
+    the seed's design as trial 0 (inside every range)."""
+    from robustarm.workflows.tune import load_tuning, read_tuning_file, shipped_tunings
+
+    files = shipped_tunings()
+    assert {"two_link_30pct", "panda_20pct", "payload", "scara"} <= set(files)
+    for path in files.values():
+        assert read_tuning_file(path).parameters
+    tuning = load_tuning(files["two_link_30pct"])
+    assert tuning.compiled and tuning.start is not None
+    assert space.within(tuning.file.parameters, tuning.start, tuning.joints)
+    assert tuning.start["omega_n[1]"] == pytest.approx(7.0)

@@ -162,8 +162,8 @@ def tune(
     out = Path(out)
     file = tuning.file
     threads = threads or os.cpu_count() or 1
+    sampler = make_sampler(file.sampler, file.seed, tuning.start)  # Optuna missing: no folder
     prepare_output_root(out)
-    sampler = make_sampler(file.sampler, file.seed, tuning.start)
     directions = [o.direction for o in file.objectives]
     study = open_study(
         out / STUDY_FILE,

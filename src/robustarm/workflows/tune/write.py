@@ -6,8 +6,12 @@ tuning plants), ``constraints`` and ``feasible`` there, and ``holdout``: the hol
 ``size``, the objectives' ``value`` on it, each constraint's outcome, and per metric its
 ``mean``, ``p50``, ``p95`` and ``max`` over the plants (worst joint; per joint under
 ``per_joint``). Several objectives add ``pareto``: every design on the feasible front.
-best.toml is the best design as an experiment file (``robustarm run DIR/best.toml``). Each
-file is written whole under a temporary name and renamed, so a reader never sees half of one.
+best.toml is the best design as an experiment file (``robustarm run DIR/best.toml``).
+
+The best design is the best feasible trial on the tuning plants that also meets, on every
+hold-out plant, each constraint marked "every" (up to VERIFY candidates, in order of score; the
+first one, flagged by its hold-out report, where none does). Each file is written whole under a
+temporary name and renamed, so a reader never sees half of one.
 """
 
 from __future__ import annotations
