@@ -215,3 +215,10 @@ def test_two_objectives_give_a_pareto_front(tmp_path: Path) -> None:
     values = [tuple(p["values"]) for p in front]
     for a in values:  # no member of the front dominates another
         assert not any(b != a and b[0] <= a[0] and b[1] <= a[1] for b in values)
+
+
+def test_report_shows_the_tuning(tuned: tuple[Path, dict]) -> None:
+    from robustarm.output.report import write_report
+
+    page = write_report(tuned[0] / "out").read_text(encoding="utf-8")
+    assert "Tuning tiny" in page and "summary.md" in page and "data:image/png" in page

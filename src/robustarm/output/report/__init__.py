@@ -6,8 +6,10 @@ What the folder is decides what the report shows:
 * a ``robustarm reproduce`` figure folder (NOTES.md, the figure, comparison.md, run folders);
 * a ``robustarm reproduce`` output folder: a report per figure folder and an index.html;
 * a campaign folder (recognised by its campaign.json manifest; the campaign package and
-  pyarrow are not needed: Parquet parts are listed, not read), or any folder of PNGs and
-  Markdown / CSV tables: every image, table and text file in it.
+  pyarrow are not needed: Parquet parts are listed, not read);
+* a ``robustarm tune`` folder (recognised by tuning.json): its summary, plots and files (the
+  study's SQLite file is listed, not read); or any folder of PNGs and Markdown / CSV tables:
+  every image, table and text file in it.
 
 Images are embedded (data URIs); the report needs no network and no other file.
 """
@@ -47,6 +49,7 @@ INDEX = "index.html"
 CAMPAIGN_MANIFEST = "campaign.json"
 CAMPAIGN_SOURCE = "campaign.toml"
 CAMPAIGN_SUMMARY = "summary"  # the folder `robustarm campaign summary` writes
+TUNING = "tuning.json"  # what robustarm.workflows.tune.write puts in every tuning folder
 # How deep a generic folder is searched for images and tables.
 MAX_DEPTH = 3
 REPORTABLE = (*IMAGE_SUFFIXES, ".md", ".csv")
@@ -60,7 +63,7 @@ _FILE_ORDER = {
     **dict.fromkeys((".json", ".toml"), 3),
 }
 
-Kind = Literal["run", "figure", "reproduce", "campaign", "files"]
+Kind = Literal["run", "figure", "reproduce", "campaign", "tune", "files"]
 
 
 def _subfolders(folder: Path) -> list[Path]:
@@ -102,6 +105,8 @@ def folder_kind(folder: Path) -> Kind:
         return "reproduce"
     if (folder / CAMPAIGN_MANIFEST).is_file():
         return "campaign"
+    if (folder / TUNING).is_file():
+        return "tune"
     if _reportable_files(folder):
         return "files"
     raise ConfigError(
@@ -164,6 +169,20 @@ def _campaign_header(folder: Path) -> tuple[str, list[Markup]]:
     return f"Campaign {name or folder.name}", parts
 
 
+def _tuning_header(folder: Path) -> tuple[str, list[Markup]]:
+    try:
+        data = json.loads((folder / TUNING).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ConfigError(f"{folder / TUNING}: not valid JSON ({exc})") from None
+    name = data.get("name") if isinstance(data, dict) else None
+    parts = []
+    study = folder / "study.sqlite"
+    if study.is_file():
+        note = f"The Optuna study: study.sqlite ({study.stat().st_size / 1024:.0f} KiB, not read)."
+        parts.append(paragraph(note, cls="note"))
+    return f"Tuning {name or folder.name}", parts
+
+
 def _file_part(path: Path, level: int) -> Markup:
     suffix = path.suffix.lower()
     if suffix in MEDIA_TYPES:
@@ -206,6 +225,8 @@ def _folder_report(folder: Path, kind: Kind) -> tuple[str, Markup]:
         summary = folder / CAMPAIGN_SUMMARY
         if summary.is_dir():
             parts += [heading(2, f"{CAMPAIGN_SUMMARY}/"), *_files(summary, 3, 1, skip)]
+    elif kind == "tune":
+        title, parts = _tuning_header(folder)
     else:
         title, parts = f"Folder {folder.name}", []
     parts = [heading(1, title), *parts, *_files(folder, 2, 0, skip)]
