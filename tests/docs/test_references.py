@@ -104,17 +104,17 @@ def test_every_command_and_option_is_in_the_cli_reference(pages: dict[str, str])
 
 
 def test_a_command_registered_later_appears_by_itself() -> None:
-    """robustarm tune and export (other branches) need no edit of the reference to appear."""
+    """A new command needs no edit of the reference to appear (as tune and export did)."""
     from docsite.cli_reference import cli_reference
 
     from robustarm.cli import build_parser
 
     parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    tune = sub.add_parser("tune", description="Tune a controller's gains. More text.")
-    tune.add_argument("--trials", type=int, default=20, help="how many")
+    later = sub.add_parser("later", description="Tune a controller's gains. More text.")
+    later.add_argument("--trials", type=int, default=20, help="how many")
     page = cli_reference(parser)
-    assert "| [`robustarm tune`](#robustarm-tune) | Tune a controller's gains |" in page
+    assert "| [`robustarm later`](#robustarm-later) | Tune a controller's gains |" in page
     assert "| `--trials` | `TRIALS` | `20` | how many |" in page
 
 

@@ -68,7 +68,7 @@ def register(subparsers: Any) -> None:
 
 
 def cmd_tune(args: argparse.Namespace) -> int:
-    from robustarm.workflows.tune.command import load_tuning, tune
+    from robustarm.workflows.tune import load_tuning, tune
     from robustarm.workflows.tune.shipped import resolve_tuning
 
     for flag in ("trials", "threads"):

@@ -22,20 +22,15 @@ from typing import TYPE_CHECKING
 from robustarm.lazy import lazy_face
 
 if TYPE_CHECKING:
-    from robustarm.workflows.tune.command import (
-        TuneOutcome,
-        Tuning,
-        load_tuning,
-        score_design,
-        tune,
-    )
+    from robustarm.workflows.tune.command import TuneOutcome, score_design, tune
+    from robustarm.workflows.tune.loaded import Tuning, load_tuning
     from robustarm.workflows.tune.schema import TuningFile, read_tuning_file
     from robustarm.workflows.tune.shipped import resolve_tuning, shipped_tunings
 
 _HOMES: dict[str, str] = {
     "TuneOutcome": "robustarm.workflows.tune.command",
-    "Tuning": "robustarm.workflows.tune.command",
-    "load_tuning": "robustarm.workflows.tune.command",
+    "Tuning": "robustarm.workflows.tune.loaded",
+    "load_tuning": "robustarm.workflows.tune.loaded",
     "score_design": "robustarm.workflows.tune.command",
     "tune": "robustarm.workflows.tune.command",
     "TuningFile": "robustarm.workflows.tune.schema",

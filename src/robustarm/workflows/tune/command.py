@@ -22,88 +22,22 @@ import dataclasses
 import os
 import sys
 import time
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from robustarm.config import ConfigError
 from robustarm.output.folders import prepare_output_root
 from robustarm.workflows.campaign.grid import expand
-from robustarm.workflows.campaign.resolved import Campaign
 from robustarm.workflows.tune import space
+from robustarm.workflows.tune.loaded import Tuning, load_tuning
 from robustarm.workflows.tune.plants import (
-    HOLDOUT_OFFSET,
     Evaluation,
     PlantSet,
-    build_all,
-    coverage,
-    design_configs,
     evaluate,
 )
-from robustarm.workflows.tune.schema import TuningFile, read_tuning_file
 from robustarm.workflows.tune.scoring import Score, score
 
 STUDY_FILE = "study.sqlite"
-
-
-@dataclass(frozen=True)
-class Tuning:
-    """A tuning file resolved: its campaign's point(s), the arm's joints, the starting design's
-    values of the parameters (None where not expressible) and whether runs are compiled."""
-
-    file: TuningFile
-    campaign: Campaign
-    joints: int
-    start: dict[str, Any] | None
-    compiled: bool
-
-    def plants(self, *, holdout: bool = False, size: int | None = None) -> PlantSet:
-        if holdout:
-            return PlantSet(self.campaign, HOLDOUT_OFFSET, size or self.file.holdout)
-        return PlantSet(self.campaign, 0, size or self.file.samples)
-
-    def design(self, params: dict[str, Any] | None) -> list[tuple[str, Any]]:
-        """The overrides of a design (None: the starting design, no overrides)."""
-        if params is None:
-            return []
-        return space.overrides(
-            self.file.parameters, params, self.joints, self.campaign.points[0].table
-        )
-
-
-def load_tuning(path: str | Path, overrides: Sequence[str] = ()) -> Tuning:
-    """Read and check a tuning file; ConfigError says what is wrong and where."""
-    file = read_tuning_file(path, tuple(overrides))
-    where = str(path)
-    try:
-        campaign = expand(file.campaign)
-        one = PlantSet(campaign, 0, 1)
-        start_runs = build_all(design_configs(one, []))
-        joints = start_runs[0].plant.n
-        for end, design in zip(("low", "high"), space.ends(file.parameters, joints), strict=True):
-            try:
-                design_overrides = space.overrides(
-                    file.parameters, design, joints, campaign.points[0].table
-                )
-                build_all(design_configs(one, design_overrides))
-            except ConfigError as exc:
-                raise ConfigError(
-                    f"parameters: every parameter at the {end} end of its range gives an invalid "
-                    f"experiment ({exc}); narrow the ranges"
-                ) from None
-        metrics = {o.metric for o in file.objectives} | {c.metric for c in file.constraints}
-        if "rho_final" in metrics and start_runs[0].config.controller.type != "robust":
-            raise ConfigError("metric 'rho_final': only the robust law has a ρ")
-        for c in file.constraints:
-            if isinstance(c.max, tuple) and len(c.max) != joints:
-                raise ConfigError(
-                    f"constraints.max = {list(c.max)}: {len(c.max)} bounds for a {joints}-joint arm"
-                )
-    except ConfigError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
-    start = space.start(file.parameters, campaign.points[0].table, joints)
-    return Tuning(file, campaign, joints, start, coverage(start_runs[0]))
 
 
 @dataclass(frozen=True)

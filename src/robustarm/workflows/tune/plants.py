@@ -70,9 +70,9 @@ def design_configs(plants: PlantSet, design: Sequence[Override]) -> list[Experim
             u = draws(seed, len(point.distributions))
             _, config = point_config(designed, plants.campaign.controller_model, u, f"sample {j}")
             # The sensors' noise seed as the campaign gives run j (sampling.run_spec).
-            noise = noise_seed(plants.campaign.seed, j, config.simulation.seed)
+            noise = noise_seed(plants.campaign.seed, j, config.simulation.noise_seed)
             config = dataclasses.replace(
-                config, simulation=dataclasses.replace(config.simulation, seed=noise)
+                config, simulation=dataclasses.replace(config.simulation, noise_seed=noise)
             )
             out.append(config)
     return out

@@ -77,11 +77,11 @@ def _value_at(table: dict[str, Any], key: str) -> float | None:
 def schema_default(table: dict[str, Any], key: str) -> float | None:
     """The number the experiment means at ``key`` where its file does not set it (the
     schema's default: rho.leakage = 0), read as the campaign reads a nominal value."""
-    from robustarm.config import ExperimentConfig, parse_section
+    from robustarm.config import ExperimentConfig, parse_experiment
     from robustarm.workflows.campaign.sampling import nominal
 
     try:
-        config: ExperimentConfig = parse_section(ExperimentConfig, table)
+        config: ExperimentConfig = parse_experiment(table)
     except ConfigError:
         return None
     return nominal(config, key)

@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from robustarm.config import ExperimentConfig, dump_experiment, parse_section
+from robustarm.config import ExperimentConfig, dump_experiment, parse_experiment
 from robustarm.output.folders import write_marker
 from robustarm.workflows.campaign.overrides import apply
 from robustarm.workflows.tune.objective import plant_values
@@ -34,7 +34,7 @@ from robustarm.workflows.tune.study import CONSTRAINTS, best_trials, counted, fe
 if TYPE_CHECKING:
     import optuna
 
-    from robustarm.workflows.tune.command import Tuning
+    from robustarm.workflows.tune.loaded import Tuning
 
 FILES = ("tuning.json", "best.toml", "tuning.toml", "summary.md")
 
@@ -53,7 +53,7 @@ def best_experiment(tuning: Tuning, params: dict[str, Any]) -> str:
     table = copy.deepcopy(tuning.campaign.points[0].table)
     for key, value in tuning.design(params):
         apply(table, key, value, f"the design's {key}")
-    config: ExperimentConfig = parse_section(ExperimentConfig, table)
+    config: ExperimentConfig = parse_experiment(table)
     notes = f"Tuned by robustarm tune ({tuning.file.name}): " + ", ".join(
         f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in params.items()
     )
