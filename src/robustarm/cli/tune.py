@@ -23,7 +23,7 @@ of uncertain plants: an Optuna study (TPE, CMA-ES, NSGA-II for Pareto fronts) wh
 run every plant of the tuning sample as one compiled batch; the best design is then re-evaluated
 beside the starting design on a fresh, larger hold-out sample.
 
-  robustarm tune FILE --out DIR [--resume] [--trials N] [--timeout S] [--threads N]
+  robustarm tune FILE --out DIR [--resume] [--trials N] [--timeout S] [--threads N] [--cluster A]
 
 DIR gets study.sqlite (the study: rerun with --resume to continue it after a stop, or start a
 second process with --resume to work on the same study), tuning.json (the objective, trials,
@@ -63,6 +63,12 @@ def register(subparsers: Any) -> None:
         "--threads", type=int, metavar="N", help="numba threads a batch (default: every core)"
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    parser.add_argument(
+        "--cluster",
+        metavar="ADDRESS",
+        help="a Dask scheduler (e.g. tcp://10.0.0.5:8786) whose workers score the trials, one "
+        "per worker thread at a time; the study stays in DIR (not repeatable trial for trial)",
+    )
     add_set_option(parser, "a key of the tuning file, e.g. --set samples=16")
     parser.set_defaults(handler=cmd_tune)
 
@@ -87,6 +93,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
             trials=args.trials,
             timeout=args.timeout,
             quiet=args.quiet,
+            cluster=args.cluster,
         )
     except KeyboardInterrupt:
         print(

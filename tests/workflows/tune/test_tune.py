@@ -20,9 +20,10 @@ import numpy as np
 import pytest
 
 from robustarm.cli import main
-from robustarm.config import load_experiment
+from robustarm.config import ConfigError, load_experiment
 from robustarm.workflows.tune import load_tuning, score_design, tune
 from robustarm.workflows.tune.plants import evaluate
+from robustarm.workflows.tune.scoring import score
 
 TINY = """
 base = "seed_adaptive_k1000_eps007"
@@ -222,3 +223,31 @@ def test_report_shows_the_tuning(tuned: tuple[Path, dict]) -> None:
 
     page = write_report(tuned[0] / "out").read_text(encoding="utf-8")
     assert "Tuning tiny" in page and "summary.md" in page and "data:image/png" in page
+
+
+def test_a_dask_cluster_scores_the_trials_of_one_study(tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        out = tmp_path / "dask"
+        outcome = tune(
+            load_tuning(_file(tmp_path)), out, quiet=True, cluster=cluster.scheduler_address
+        )
+    trials = _trials(out / "study.sqlite")
+    assert outcome.trials_run == 4 == len(trials)
+    assert all(t.state.name == "COMPLETE" for t in trials)
+    report = json.loads((out / "tuning.json").read_text())
+    assert report["trials"]["complete"] == 4 and report["best_params"]
+    # The best trial's value is its design's score, recomputed here on the same plants.
+    best = min(trials, key=lambda t: t.values[0])
+    tuning = load_tuning(_file(tmp_path))
+    again = score(evaluate(tuning.plants(), tuning.design(best.params)), tuning.file.objectives,
+                  tuning.file.constraints)  # fmt: skip
+    assert again.values[0] == pytest.approx(best.values[0], rel=1e-12)
+
+
+def test_an_unreachable_cluster_is_refused_before_the_folder(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match="cannot connect"):
+        tune(load_tuning(_file(tmp_path)), tmp_path / "never", cluster="tcp://127.0.0.1:9")
+    assert not (tmp_path / "never").exists()

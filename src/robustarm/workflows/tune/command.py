@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from robustarm.output.folders import prepare_output_root
+from robustarm.workflows.campaign.executors import DaskExecutor
 from robustarm.workflows.campaign.grid import expand
 from robustarm.workflows.tune import space
 from robustarm.workflows.tune.loaded import Tuning, load_tuning
@@ -75,13 +76,15 @@ def tune(
     trials: int | None = None,
     timeout: float | None = None,
     quiet: bool = False,
+    cluster: str | None = None,
 ) -> TuneOutcome:
     """Run the tuning's study into ``out`` and write its outputs (``tuning``: a loaded
     :class:`Tuning`, or a tuning file's path, loaded and checked first).
 
     resume : continue (or join) the study in ``out``; threads : numba threads a batch (default:
     every core); trials / timeout : override the file's budget (a resumed study's budget may
-    grow this way).
+    grow this way); cluster : a Dask scheduler's address, whose workers score the trials
+    (:mod:`robustarm.workflows.tune.cluster`; checked before DIR is made).
     """
     from robustarm.workflows.tune.study import (
         fingerprint,
@@ -97,6 +100,10 @@ def tune(
     file = tuning.file
     threads = threads or os.cpu_count() or 1
     sampler = make_sampler(file.sampler, file.seed, tuning.start)  # Optuna missing: no folder
+    executor = None
+    if cluster is not None:
+        executor = DaskExecutor(cluster)
+        executor.check()  # an unreachable cluster: refused before DIR is made
     prepare_output_root(out)
     directions = [o.direction for o in file.objectives]
     study = open_study(
@@ -121,6 +128,9 @@ def tune(
         study.enqueue_trial(start)  # the first trial is the starting design
     plants = tuning.plants()
 
+    def suggest(trial: Any) -> dict[str, Any]:
+        return space.suggest_all(file.parameters, trial, tuning.joints)
+
     def objective(params: dict[str, Any]) -> tuple[list[float], list[float]]:
         s = score(evaluate(plants, tuning.design(params), threads=threads), file.objectives,
                   file.constraints)  # fmt: skip
@@ -129,15 +139,20 @@ def tune(
     started = time.monotonic()
     bar, update = _progress(tuning, study) if not quiet else (None, lambda study: None)
     try:
-        ran = run_trials(
-            study,
-            lambda trial: space.suggest_all(file.parameters, trial, tuning.joints),
-            objective,
-            budget=trials or file.trials,
-            timeout=timeout if timeout is not None else file.timeout,
-            cma=file.sampler == "cmaes",
-            on_trial=update,
-        )
+        budget = trials or file.trials
+        limit = timeout if timeout is not None else file.timeout
+        cma = file.sampler == "cmaes"
+        if executor is None:
+            ran = run_trials(
+                study, suggest, objective, budget=budget, timeout=limit, cma=cma, on_trial=update
+            )
+        else:
+            from robustarm.workflows.tune.cluster import run_trials_on
+
+            ran = run_trials_on(
+                executor, study, suggest, tuning.design, plants, file.objectives,
+                file.constraints, budget=budget, timeout=limit, cma=cma, on_trial=update,
+            )  # fmt: skip
     finally:
         if bar is not None:
             bar.close()

@@ -159,6 +159,33 @@ def counted(study: optuna.Study) -> int:
     return len(study.get_trials(deepcopy=False))
 
 
+# A trial's outcome: its objective values and constraint violations, or why it failed.
+Outcome = tuple[list[float], list[float]] | str
+
+
+def ask(study: optuna.Study) -> optuna.Trial:
+    """A new trial, marked with the process that runs it."""
+    trial = study.ask()
+    trial.set_user_attr("process", f"{socket.gethostname()}:{os.getpid()}")
+    return trial
+
+
+def tell(study: optuna.Study, trial: optuna.Trial, outcome: Outcome, *, cma: bool) -> None:
+    """Record a trial's outcome: a message fails it, values and violations complete it."""
+    import optuna
+
+    if isinstance(outcome, str):
+        trial.set_user_attr("error", outcome[:500])
+        study.tell(trial, state=optuna.trial.TrialState.FAIL)
+        return
+    values, violations = outcome
+    trial.set_user_attr(CONSTRAINTS, violations)
+    for i, violation in enumerate(violations):
+        trial.set_constraint(f"constraint_{i}", violation)
+    told = penalised(values, violations) if cma else values
+    study.tell(trial, [min(v, BIG) if v == v else BIG for v in told])
+
+
 def run_trials(
     study: optuna.Study,
     suggest: Callable[[Any], dict[str, Any]],
@@ -172,7 +199,6 @@ def run_trials(
     """Ask, evaluate and tell trials until the study holds ``budget`` trials or ``timeout``
     seconds passed; returns the trials this process finished. evaluate(params) gives the
     objective values and the constraint violations (<= 0: met); a ConfigError fails the trial."""
-    import optuna
     from optuna.storages import fail_stale_trials
 
     started = time.monotonic()
@@ -181,20 +207,13 @@ def run_trials(
     while counted(study) < budget:
         if timeout is not None and time.monotonic() - started >= timeout:
             break
-        trial = study.ask()
-        trial.set_user_attr("process", f"{socket.gethostname()}:{os.getpid()}")
+        trial = ask(study)
         try:
             params = suggest(trial)
-            values, violations = evaluate(params)
+            outcome: Outcome = evaluate(params)
         except ConfigError as exc:
-            trial.set_user_attr("error", str(exc)[:500])
-            study.tell(trial, state=optuna.trial.TrialState.FAIL)
-        else:
-            trial.set_user_attr(CONSTRAINTS, violations)
-            for i, violation in enumerate(violations):
-                trial.set_constraint(f"constraint_{i}", violation)
-            told = penalised(values, violations) if cma else values
-            study.tell(trial, [min(v, BIG) if v == v else BIG for v in told])
+            outcome = str(exc)
+        tell(study, trial, outcome, cma=cma)
         ran += 1
         on_trial(study)
     return ran
