@@ -21,6 +21,7 @@ from robustarm.models.base import Model
 from robustarm.models.regressors import FrictionTerms, model_regressor
 from robustarm.trajectories import Fourier
 from robustarm.types import Array
+from robustarm.workflows.identify.blas import one_blas_thread
 from robustarm.workflows.identify.estimate import base_by_qr, condition_number
 
 
@@ -83,6 +84,7 @@ def _scaled(shape: Array, omega: float, limits: Limits) -> Fourier:
     return Fourier(omega, tuple(offset), tuple(map(tuple, sine)), tuple(map(tuple, cosine)))
 
 
+@one_blas_thread()
 def design_excitation(
     model: Model,
     limits: Limits,

@@ -23,6 +23,7 @@ from robustarm.models.regressors import (
     model_regressor,
 )
 from robustarm.types import Array
+from robustarm.workflows.identify.blas import one_blas_thread
 from robustarm.workflows.identify.clean import Cleaning, Samples, clean, stack
 from robustarm.workflows.identify.data import Log
 from robustarm.workflows.identify.estimate import Fit, base_by_qr, least_squares
@@ -120,6 +121,7 @@ def _samples(logs: list[Log], cleaning: Cleaning) -> list[Samples]:
     return [clean(log, cleaning) for log in logs]
 
 
+@one_blas_thread()
 def identify(
     logs: list[Log],
     start: Model,
