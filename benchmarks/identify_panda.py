@@ -22,14 +22,9 @@ from pathlib import Path
 import numpy as np
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=None, help="keep the outputs here")
-    args = parser.parse_args()
-    # The repository root instead of this folder (whose pinocchio.py would shadow Pinocchio).
-    root = Path(__file__).resolve().parents[1]
-    sys.path[0] = str(root)
-    sys.path.insert(1, str(root / "tests" / "workflows" / "identify"))
+def panda_log(csv: Path) -> None:
+    """Write the benchmark's Panda log (20,000 records, made to look real) to ``csv``; needs
+    the repository root and tests/workflows/identify on sys.path (see :func:`main`)."""
     from identify_arms import exciting, panda_true
 
     from robustarm.models.robots import load_robot
@@ -41,9 +36,26 @@ def main() -> None:
     faults = Faults(noise_tau=0.3, noise_q=1e-5, noise_dq=1e-3)
     real = realistic(log, faults, np.random.default_rng(0))
     keep = slice(0, 20_000)
+    write_csv(csv, real.t[keep], real.q[keep], real.tau[keep], real.dq[keep])  # type: ignore[index]
+
+
+def import_paths() -> Path:
+    """Put the repository root (in place of this folder) and the identification tests' arms
+    on sys.path; return the root."""
+    root = Path(__file__).resolve().parents[1]
+    sys.path[0] = str(root)
+    sys.path.insert(1, str(root / "tests" / "workflows" / "identify"))
+    return root
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=None, help="keep the outputs here")
+    args = parser.parse_args()
+    import_paths()
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(tmp) / "panda.csv"
-        write_csv(csv, real.t[keep], real.q[keep], real.tau[keep], real.dq[keep])  # type: ignore[index]
+        panda_log(csv)
         out = args.out or Path(tmp) / "out"
         command = [sys.executable, "-m", "robustarm", "identify", str(csv), "--robot", "panda",
                    "--out", str(out), "--cutoff", "2"]  # fmt: skip
