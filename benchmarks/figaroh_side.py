@@ -23,6 +23,10 @@ from types import SimpleNamespace
 import numpy as np
 import pinocchio as pin
 from figaroh.identification import physical_fit as pf
+from figaroh.identification.identification_tools import (
+    calculate_first_second_order_differentiation,
+    low_pass_filter_data,
+)
 from figaroh.identification.parameter import (
     add_standard_additional_parameters,
     get_standard_parameters,
@@ -48,6 +52,24 @@ def regressor(robot: SimpleNamespace, d: np.lib.npyio.NpzFile, part: str) -> np.
     """W (joint-major rows, FIGAROH's layout) of one part's samples."""
     q, dq, ddq = (np.asarray(d[f"{part}_{k}"]) for k in ("q", "dq", "ddq"))
     return build_regressor_basic(robot, q, dq, ddq, CONFIG)
+
+
+def own_preprocessing(robot: SimpleNamespace, csv: str, t_split: float, cutoff: float) -> dict:
+    """The raw CSV's estimation part (t < t_split) through FIGAROH's own filter and
+    differentiation instead of robustarm's cleaning: nothing dropped or resampled (FIGAROH
+    has no such step), q low-passed, q̇ and q̈ by its differences over the logged stamps."""
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    data = data[data[:, 0] < t_split]
+    t, q, tau = data[:, 0], data[:, 1:8], data[:, 15:22]
+    # low_pass_filter_data designs butter(5, ts · f / 2): a normalised cutoff of ts·f/2 is
+    # f/4 Hz, so 4× the wanted cutoff is passed to get it.
+    cfg = {"ts": float(np.median(np.diff(t))), "cut_off_frequency_butterworth": 4 * cutoff}
+    border = 25  # what low_pass_filter_data drops at each end (5 × its order 5)
+    qf, tf = low_pass_filter_data(q, cfg), t[border:-border]
+    q_, dq_, ddq_ = calculate_first_second_order_differentiation(
+        robot.model, qf, cfg, dt=np.diff(tf)
+    )
+    return {"q": q_, "dq": dq_, "ddq": ddq_, "tau": tau[border:-border][:-2]}
 
 
 def main() -> None:
@@ -82,6 +104,15 @@ def main() -> None:
         cond_R1=dec.get_diagnostics()["cond_R1"],
         predicted_test=predicted.tolist(),
     )
+    own = own_preprocessing(robot, str(d["csv"]), float(d["t_split"]), float(d["cutoff"]))
+    W_own = build_regressor_basic(robot, own["q"], own["dq"], own["ddq"], CONFIG)
+    tau_own = own["tau"].T.reshape(-1)
+    keep = [i for i in range(W_own.shape[1]) if i not in set(idx_e)]
+    phi_own, *_ = np.linalg.lstsq(W_own[:, keep][:, base], tau_own, rcond=None)
+    out["own_preprocessing"] = {
+        "rows": int(own["q"].shape[0]),
+        "predicted_test": (W_test[:, base] @ phi_own).reshape(7, -1).T.tolist(),
+    }
     # The physically consistent fit, as its selection.run_physical_fit calls it (the prior:
     # the URDF's standard parameters; friction and armature free).
     try:

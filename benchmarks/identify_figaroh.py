@@ -91,7 +91,8 @@ def main() -> None:
         tr, te = ident.train, ident.test  # type: ignore[attr-defined]
         np.savez(
             tmp / "samples.npz", urdf=_example_robot_urdf("panda_description/urdf/panda.urdf"),
-            locked=np.array(LOCKED), train_q=tr.q, train_dq=tr.dq, train_ddq=tr.ddq,
+            locked=np.array(LOCKED), csv=str(csv), t_split=float(te.t[0]), cutoff=2.0,
+            train_q=tr.q, train_dq=tr.dq, train_ddq=tr.ddq,
             train_tau=tr.tau, test_q=te.q, test_dq=te.dq, test_ddq=te.ddq, test_tau=te.tau,
         )  # fmt: skip
         side = root / "benchmarks" / "figaroh_side.py"
@@ -159,12 +160,17 @@ def compare(ident, fig: dict) -> dict:  # type: ignore[no-untyped-def]
         "FIGAROH OLS": rms(measured, np.asarray(fig["predicted_test"])),
         "start URDF": ident.validation["start"].rms_residual,
     }
+    own = fig["own_preprocessing"]
+    held["FIGAROH OLS, its own filter and differentiation on the raw log"] = rms(
+        measured, np.asarray(own["predicted_test"])
+    )
     physical = fig.get("physical", {})
     if "predicted_test" in physical:
         held["FIGAROH physical (LMI)"] = rms(measured, np.asarray(physical["predicted_test"]))
     pi_phys = ident.parametrisation.pi(ident.theta)
     return {
         "rank": {"robustarm": ident.base.rank, "figaroh": fig["rank"]},
+        "figaroh_own_preprocessing_rows": own["rows"],
         "eliminated_by_figaroh": fig["eliminated"],
         "base_space_mismatch": same_space,
         "base_ols_max_relative_difference": float(np.max(diff / scale)),
