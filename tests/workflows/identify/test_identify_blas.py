@@ -22,6 +22,8 @@ def _blas_threads() -> set[int]:
 def test_identify_factors_on_one_blas_thread_and_restores_the_callers(monkeypatch) -> None:  # type: ignore[no-untyped-def]
     from robustarm.models.closed_form.two_link import TwoLinkArm
 
+    if not _blas_threads():
+        pytest.skip("threadpoolctl finds no BLAS library to limit in this environment")
     seen: list[set[int]] = []
     original = pipeline.base_by_qr
 
