@@ -28,6 +28,7 @@ if TYPE_CHECKING:
         load_experiment,
         load_table,
         parse_experiment,
+        read_toml,
         to_table,
     )
     from robustarm.config.reader import (
@@ -81,6 +82,7 @@ _HOMES: dict[str, str] = {
     "load_experiment": "robustarm.config.files",
     "load_table": "robustarm.config.files",
     "parse_experiment": "robustarm.config.files",
+    "read_toml": "robustarm.config.files",
     "to_table": "robustarm.config.files",
     "parse_section": "robustarm.config.reader",
     "AdaptiveRhoConfig": "robustarm.config.schema",
@@ -160,6 +162,7 @@ __all__ = [
     "load_table",
     "parse_experiment",
     "parse_section",
+    "read_toml",
     "to_table",
 ]
 

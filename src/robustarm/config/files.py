@@ -128,19 +128,25 @@ def parse_experiment(table: dict[str, Any]) -> ExperimentConfig:
     return config
 
 
-def load_table(path: str | Path) -> dict[str, Any]:
-    """The raw TOML table of an experiment file, with a clear error if unreadable."""
+def read_toml(path: str | Path, what: str) -> tuple[str, dict[str, Any]]:
+    """The text and table of a TOML file the user gave (``what``: "experiment file", "campaign
+    file", ...), or a ConfigError that names the file and what was expected."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8-sig")  # a BOM from a Windows editor is fine
     except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the experiment file ({exc.strerror})") from None
+        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror})") from None
     except UnicodeDecodeError:
-        raise ConfigError(f"{path}: not UTF-8 text (expected a TOML experiment file)") from None
+        raise ConfigError(f"{path}: not UTF-8 text (expected a TOML {what})") from None
     try:
-        return tomllib.loads(text)
+        return text, tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+
+
+def load_table(path: str | Path) -> dict[str, Any]:
+    """The raw TOML table of an experiment file, with a clear error if unreadable."""
+    return read_toml(path, "experiment file")[1]
 
 
 def load_experiment(path: str | Path, overrides: tuple[str, ...] = ()) -> ExperimentConfig:

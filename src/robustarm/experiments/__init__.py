@@ -141,16 +141,25 @@ FIGURES = {
 }
 
 
+def shipped_files(folder: Path) -> dict[str, Path]:
+    """Name → path of every TOML file shipped in ``folder`` (experiments, campaigns, tunings)."""
+    return {p.stem: p for p in sorted(folder.glob("*.toml"))}
+
+
+def resolve_name(folder: Path, name_or_path: str) -> Path:
+    """A path as given, or the file of that name shipped in ``folder`` when no such file exists."""
+    path = Path(name_or_path)
+    if path.exists():
+        return path
+    stem = path.stem if path.suffix == ".toml" else name_or_path
+    return shipped_files(folder).get(stem, path)
+
+
 def bundled_experiments() -> dict[str, Path]:
     """Name → path of every experiment file shipped with robustarm."""
-    return {p.stem: p for p in sorted(FOLDER.glob("*.toml"))}
+    return shipped_files(FOLDER)
 
 
 def resolve_experiment(name_or_path: str) -> Path:
     """A path as given, or the bundled experiment of that name when no such file exists."""
-    path = Path(name_or_path)
-    if path.exists():
-        return path
-    bundled = bundled_experiments()
-    stem = path.stem if path.suffix == ".toml" else name_or_path
-    return bundled.get(stem, path)
+    return resolve_name(FOLDER, name_or_path)

@@ -72,13 +72,12 @@ so differences between grid points are not sampling noise. Its seed is derived f
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from robustarm.config import ConfigError, apply_override, check_name, parse_section
+from robustarm.config import ConfigError, apply_override, check_name, parse_section, read_toml
 from robustarm.workflows.campaign.distributions import Distribution
 from robustarm.workflows.campaign.resolved import CampaignSettings
 
@@ -260,14 +259,7 @@ def read_campaign_file(path: str | Path, overrides: Sequence[str] = ()) -> Campa
     ``--set`` does for experiment files (e.g. ``samples=1250``, ``chunk_size=500``).
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the campaign file ({exc.strerror})") from None
-    try:
-        table = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+    _, table = read_toml(path, "campaign file")
     for assignment in overrides:
         apply_override(table, assignment)
     try:

@@ -50,12 +50,11 @@ valid experiment), before a folder is made or a plant is simulated.
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from robustarm.config import ConfigError, apply_override, parse_section
+from robustarm.config import ConfigError, apply_override, parse_section, read_toml
 from robustarm.workflows.campaign.distributions import Distribution
 from robustarm.workflows.campaign.grid import resolve_base
 from robustarm.workflows.campaign.schema import CampaignFile, parse_campaign, read_campaign_file
@@ -226,14 +225,7 @@ def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> T
 def read_tuning_file(path: str | Path, overrides: tuple[str, ...] = ()) -> TuningFile:
     """Read a tuning file (``overrides``: ``KEY=VALUE`` on its table, as ``--set`` does)."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the tuning file ({exc.strerror})") from None
-    try:
-        table = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+    text, table = read_toml(path, "tuning file")
     for assignment in overrides:
         apply_override(table, assignment)
     if overrides:
