@@ -115,6 +115,18 @@ def test_every_law_and_family_matches_the_python_controller(case: str, tmp_path:
 
 
 @needs_cc
+@pytest.mark.slow
+def test_the_seed_robust_law_matches_over_the_whole_10_s_run(tmp_path: Path) -> None:
+    """The seed's two-link law with online ρ over its whole 10 s (the other cases above run
+    shorter windows to keep the suite's cost; benchmarks/export_check.py runs each for 10 s)."""
+    experiment = _experiment("seed_adaptive_k1000_eps007", DIFFERENCE)
+    lib = export_library(experiment, version=__version__, date="test")
+    result = check_library(lib, experiment, tmp_path, t_final=10.0)
+    assert result.steps == 10_001 and not result.diverged
+    assert result.torque_difference <= TOLERANCE, result.line()
+
+
+@needs_cc
 def test_the_adaptive_bound_is_reported_as_saturated(tmp_path: Path) -> None:
     experiment = _experiment("seed_adaptive_k1000", ADAPTIVE_OPTIONS)
     lib = export_library(experiment, version=__version__, date="test")
