@@ -251,3 +251,17 @@ def test_an_unreachable_cluster_is_refused_before_the_folder(tmp_path: Path) -> 
     with pytest.raises(ConfigError, match="cannot connect"):
         tune(load_tuning(_file(tmp_path)), tmp_path / "never", cluster="tcp://127.0.0.1:9")
     assert not (tmp_path / "never").exists()
+
+
+def test_the_tuning_plants_are_the_campaigns_runs(tmp_path: Path) -> None:
+    """With no design overrides, tuning plant j is the uncertainty campaign's run j (the same
+    draws and sensor-noise seed: one sampling code path)."""
+    from robustarm.workflows.campaign.sampling import run_spec
+    from robustarm.workflows.tune.plants import design_configs
+
+    tuning = load_tuning(_file(tmp_path))
+    plants = tuning.plants()
+    configs = design_configs(plants, [])
+    assert len(configs) == plants.size
+    for j, config in enumerate(configs):
+        assert config == run_spec(tuning.campaign, j).config

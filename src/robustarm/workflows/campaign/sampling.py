@@ -170,17 +170,14 @@ def check_nominals(point: GridPoint, where: str) -> None:
         )
 
 
-def run_spec(campaign: Campaign, index: int) -> RunSpec:
-    """Everything about run ``index`` : ConfigError if its sampled experiment is invalid."""
-    if not 0 <= index < campaign.n_runs:
-        raise IndexError(f"run {index}: the campaign has runs 0 to {campaign.n_runs - 1}")
-    point = campaign.points[index // campaign.samples]
-    sample = index % campaign.samples
+def sample_config(
+    campaign: Campaign, point: GridPoint, sample: int, where: str
+) -> tuple[int, tuple[tuple[str, float], ...], ExperimentConfig]:
+    """Sample ``sample`` of ``point`` (any point: a tuning passes its designed ones): its seed,
+    sampled values and experiment; ConfigError naming ``where`` if the experiment is invalid."""
     seed = sample_seed(campaign.seed, sample)
     u = draws(seed, len(point.distributions))
-    sampled, config = point_config(
-        point, campaign.controller_model, u, f"run {index} ({point.label}, sample {sample})"
-    )
+    sampled, config = point_config(point, campaign.controller_model, u, where)
     # The sensors' noise (docs/conditions.md) gets a seed of its own from the campaign seed,
     # the sample and the experiment's simulation.noise_seed: sample j reads the same noise in
     # every variant (as it is the same arm in every variant), a grid over simulation.noise_seed
@@ -189,4 +186,15 @@ def run_spec(campaign: Campaign, index: int) -> RunSpec:
     config = dataclasses.replace(
         config, simulation=dataclasses.replace(config.simulation, noise_seed=noise)
     )
+    return seed, sampled, config
+
+
+def run_spec(campaign: Campaign, index: int) -> RunSpec:
+    """Everything about run ``index`` : ConfigError if its sampled experiment is invalid."""
+    if not 0 <= index < campaign.n_runs:
+        raise IndexError(f"run {index}: the campaign has runs 0 to {campaign.n_runs - 1}")
+    point = campaign.points[index // campaign.samples]
+    sample = index % campaign.samples
+    where = f"run {index} ({point.label}, sample {sample})"
+    seed, sampled, config = sample_config(campaign, point, sample, where)
     return RunSpec(index, point, sample, seed, sampled, config)

@@ -30,7 +30,7 @@ from robustarm.types import Array
 from robustarm.workflows.campaign.batching import batch_key, chunk_metrics
 from robustarm.workflows.campaign.overrides import apply
 from robustarm.workflows.campaign.resolved import Campaign
-from robustarm.workflows.campaign.sampling import draws, noise_seed, point_config, sample_seed
+from robustarm.workflows.campaign.sampling import sample_config
 
 Override = tuple[str, Any]
 HOLDOUT_OFFSET = 1 << 40  # hold-out sample j is the campaign's sample HOLDOUT_OFFSET + j
@@ -66,15 +66,7 @@ def design_configs(plants: PlantSet, design: Sequence[Override]) -> list[Experim
             apply(table, key, value, f"the design's {key}")
         designed = dataclasses.replace(point, table=table)
         for j in range(plants.first, plants.first + plants.size):
-            seed = sample_seed(plants.campaign.seed, j)
-            u = draws(seed, len(point.distributions))
-            _, config = point_config(designed, plants.campaign.controller_model, u, f"sample {j}")
-            # The sensors' noise seed as the campaign gives run j (sampling.run_spec).
-            noise = noise_seed(plants.campaign.seed, j, config.simulation.noise_seed)
-            config = dataclasses.replace(
-                config, simulation=dataclasses.replace(config.simulation, noise_seed=noise)
-            )
-            out.append(config)
+            out.append(sample_config(plants.campaign, designed, j, f"sample {j}")[2])
     return out
 
 
