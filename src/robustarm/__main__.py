@@ -1,7 +1,5 @@
 """``python -m robustarm`` is the ``robustarm`` command."""
 
-import sys
+from robustarm.cli import command
 
-from robustarm.cli import main
-
-sys.exit(main())
+command()

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from robustarm.output.plots.run import available_plots, figure
+from robustarm.output.plots.run import figure
+from robustarm.output.plots.workers import available_plots
 from robustarm.result import Result
 
 

@@ -24,6 +24,7 @@ into one line on stderr and exit status 2.
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import warnings
 from collections.abc import Sequence
@@ -76,5 +77,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
 
 
+def command() -> None:
+    """The ``robustarm`` console script (and ``python -m robustarm``): :func:`main`, then exit.
+
+    The objects the command made are frozen out of the interpreter's last garbage collections
+    first: at exit they would be walked for nothing, numba's type registry alone ~0.3 s here.
+    """
+    status = main()
+    gc.freeze()
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    command()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -75,15 +76,22 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     config = _load(args)  # a bad file is refused before the simulation and plots are imported
     check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
-    import numpy as np
+    from robustarm.output.plots.workers import start_plotters
 
-    from robustarm.output.progress import progress_bar
-    from robustarm.workflows.run import run_experiment, write_run
+    # Forked now, the plot workers import matplotlib while this process builds and simulates.
+    plotters = start_plotters()
+    with contextlib.ExitStack() as stack:
+        if plotters is not None:
+            stack.enter_context(plotters)
+        import numpy as np
 
-    with progress_bar(config.name) as progress:
-        experiment, result = run_experiment(config, progress=progress)
-    with atomic_folder(args.out, force=args.force) as folder:
-        write_run(folder, experiment, result)
+        from robustarm.output.progress import progress_bar
+        from robustarm.workflows.run import run_experiment, write_run
+
+        with progress_bar(config.name) as progress:
+            experiment, result = run_experiment(config, progress=progress)
+        with atomic_folder(args.out, force=args.force) as folder:
+            write_run(folder, experiment, result, plotters=plotters)
     metrics = result.metrics()
     print(f"wrote {args.out}")
     for key in ("late_rms_error", "late_max_error", "max_torque", "torque_total_variation"):

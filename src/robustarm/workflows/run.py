@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +27,7 @@ from robustarm.config.builders import Experiment, build
 from robustarm.config.builders.conditions import describe_conditions
 from robustarm.config.builders.robot import PAYLOAD_FIELD
 from robustarm.control import RobustInverseDynamics
+from robustarm.output.plots.workers import save_plots
 from robustarm.result import Result
 from robustarm.simulate import run_simulation
 
@@ -114,10 +116,16 @@ def lyapunov_of(experiment: Experiment) -> np.ndarray | None:
     return controller.Q if isinstance(controller, RobustInverseDynamics) else None
 
 
-def write_run(folder: Path, experiment: Experiment, result: Result, *, title: str = "") -> None:
-    """Fill an existing folder with the run's config, series, metrics and plots."""
-    from robustarm.output.plots.run import save_plots  # matplotlib: once there is a run to draw
-
+def write_run(
+    folder: Path,
+    experiment: Experiment,
+    result: Result,
+    *,
+    title: str = "",
+    plotters: ProcessPoolExecutor | None = None,
+) -> None:
+    """Fill an existing folder with the run's config, series, metrics and plots (drawn by
+    ``plotters``, :func:`robustarm.output.plots.workers.start_plotters`, where given)."""
     folder = Path(folder)
     config = resolved_config(experiment)
     (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")
@@ -129,4 +137,5 @@ def write_run(folder: Path, experiment: Experiment, result: Result, *, title: st
         title=title or experiment.config.name,
         notes=notes,
         Q=lyapunov_of(experiment),
+        plotters=plotters,
     )

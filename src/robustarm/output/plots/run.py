@@ -8,10 +8,7 @@ so one function draws a single run and a comparison.
 
 from __future__ import annotations
 
-import multiprocessing
-import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -184,13 +181,6 @@ PLOTS: dict[str, Callable[[Axes, Sequence[Run], Array | None], None]] = {
 }
 
 
-def available_plots(result: Result) -> list[str]:
-    """The plot kinds this run has data for."""
-    kinds = ["error", "torque", "phase"]
-    needs = (("rho", "rho"), ("vdot", "Vdot"), ("gains", "Kp"))
-    return kinds + [kind for kind, signal in needs if signal in result.signals]
-
-
 def figure(
     kind: str, runs: Sequence[Run], *, title: str = "", notes: str = "", Q: Array | None = None
 ) -> Figure:
@@ -249,41 +239,16 @@ def _tail(result: Result, seconds: float) -> Result:
     )
 
 
-def _save(kind: str, result: Result, path: Path, title: str, notes: str, Q: Array | None) -> None:
-    # zlib level 1: these mostly white images compress nearly as well, in a third of the time
+def save_plot(
+    kind: str,
+    result: Result,
+    path: Path,
+    *,
+    title: str = "",
+    notes: str = "",
+    Q: Array | None = None,
+) -> None:
+    """Draw one plot of a run into the PNG file ``path``."""
     fig = figure(kind, [("", result)], title=title, notes=notes, Q=Q)
+    # zlib level 1: these mostly white images compress nearly as well, in a third of the time
     fig.savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1})
-
-
-def _side_process() -> ProcessPoolExecutor | None:
-    """One forked worker to draw beside this process, where there is a second core and fork
-    (which shares the imported matplotlib and the run instead of loading them again)."""
-    if (
-        (os.cpu_count() or 1) < 2
-        or "fork" not in multiprocessing.get_all_start_methods()
-        or multiprocessing.current_process().daemon  # a pool worker may not have children
-    ):
-        return None
-    return ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork"))
-
-
-def save_plots(
-    result: Result, folder: Path, *, title: str = "", notes: str = "", Q: Array | None = None
-) -> list[Path]:
-    """Write every available plot of a run as ``<kind>.png`` into ``folder``: every other one
-    in a side process where one can be had, drawn at the same time as the rest."""
-    kinds = available_plots(result)
-    paths = [Path(folder) / f"{kind}.png" for kind in kinds]
-    jobs = [(kind, result, path, title, notes, Q) for kind, path in zip(kinds, paths, strict=True)]
-    side = _side_process()
-    if side is None:
-        for job in jobs:
-            _save(*job)
-        return paths
-    with side:
-        drawn = [side.submit(_save, *job) for job in jobs[1::2]]
-        for job in jobs[::2]:
-            _save(*job)
-        for future in drawn:
-            future.result()  # re-raises the side process's error, if any
-    return paths
