@@ -1,9 +1,10 @@
 """A run's plots, drawn by worker processes forked before the run starts.
 
-matplotlib's import (about 0.55 s here) costs more than simulating a 10 s run. :func:`start_plotters` forks the workers as soon
-as a command knows it will draw, so they import matplotlib while the run is built and
-simulated; :func:`save_plots` then hands each of them plots to draw. The process that simulates
-never imports matplotlib. Without fork or a second core the plots are drawn in-process.
+matplotlib's import (about 0.55 s here) costs more than simulating a 10 s run.
+:func:`start_plotters` forks the workers as soon as a command knows it will draw, so they import
+matplotlib while the run is built and simulated; :func:`save_plots` then hands them the plots to
+draw. The process that simulates never imports matplotlib. Without fork or a second core the
+plots are drawn in-process.
 """
 
 from __future__ import annotations
