@@ -76,13 +76,13 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     config = _load(args)  # a bad file is refused before the simulation and plots are imported
     check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
-    from robustarm.output.plots.workers import start_plotters
+    from robustarm.output.plots.workers import start_plotter
 
-    # Forked now, the plot workers import matplotlib while this process builds and simulates.
-    plotters = start_plotters()
+    # Forked now, the plot worker imports matplotlib while this process builds and simulates.
+    plotter = start_plotter()
     with contextlib.ExitStack() as stack:
-        if plotters is not None:
-            stack.enter_context(plotters)
+        if plotter is not None:
+            stack.enter_context(plotter)
         import numpy as np
 
         from robustarm.output.progress import progress_bar
@@ -91,7 +91,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         with progress_bar(config.name) as progress:
             experiment, result = run_experiment(config, progress=progress)
         with atomic_folder(args.out, force=args.force) as folder:
-            write_run(folder, experiment, result, plotters=plotters)
+            write_run(folder, experiment, result, plotter=plotter)
     metrics = result.metrics()
     print(f"wrote {args.out}")
     for key in ("late_rms_error", "late_max_error", "max_torque", "torque_total_variation"):

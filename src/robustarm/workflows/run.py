@@ -122,10 +122,10 @@ def write_run(
     result: Result,
     *,
     title: str = "",
-    plotters: ProcessPoolExecutor | None = None,
+    plotter: ProcessPoolExecutor | None = None,
 ) -> None:
     """Fill an existing folder with the run's config, series, metrics and plots (drawn by
-    ``plotters``, :func:`robustarm.output.plots.workers.start_plotters`, where given)."""
+    ``plotter``, :func:`robustarm.output.plots.workers.start_plotter`, where given)."""
     folder = Path(folder)
     config = resolved_config(experiment)
     (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")
@@ -137,5 +137,5 @@ def write_run(
         title=title or experiment.config.name,
         notes=notes,
         Q=lyapunov_of(experiment),
-        plotters=plotters,
+        plotter=plotter,
     )

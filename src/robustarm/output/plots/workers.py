@@ -1,24 +1,28 @@
-"""A run's plots, drawn by worker processes forked before the run starts.
+"""A run's plots, drawn by a worker process forked before the run starts.
 
 matplotlib's import (about 0.55 s here) costs more than simulating a 10 s run.
-:func:`start_plotters` forks the workers as soon as a command knows it will draw, so they import
-matplotlib while the run is built and simulated; :func:`save_plots` then hands them the plots to
-draw. The process that simulates never imports matplotlib. Without fork or a second core the
-plots are drawn in-process.
+:func:`start_plotter` forks the worker as soon as a command knows it will draw, so it imports
+matplotlib while the run is built and simulated; :func:`save_plots` then hands it the plots,
+and it forks once more to draw half of them in a copy of itself, which starts with matplotlib
+imported. The process that simulates never imports matplotlib. Measured on 2 cores (warm
+``robustarm run seed_adaptive_k1000``): 1.8-2.0 s, against 2.1-2.4 s with two workers that
+each import matplotlib (competing with the run for the cores) and 3.2-3.4 s drawing after the
+run. Without fork or a second core the plots are drawn in-process.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
-from concurrent.futures import Future, ProcessPoolExecutor
+import traceback
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 from robustarm.result import Result
 from robustarm.types import Array
 
-WORKERS = 2
+Job = tuple[str, Result, Path, str, str, "Array | None"]  # kind, run, file, title, notes, Q
 
 
 def available_plots(result: Result) -> list[str]:
@@ -29,33 +33,53 @@ def available_plots(result: Result) -> list[str]:
 
 
 def _warm() -> None:
-    """Each worker's first job: import matplotlib and the plots. (Drawing a throw-away figure
+    """The worker's first act: import matplotlib and the plots. (Drawing a throw-away figure
     as well, to load the fonts, measured slower: it competes for the cores with the run.)"""
     import robustarm.output.plots.run  # noqa: F401
 
 
-def start_plotters() -> ProcessPoolExecutor | None:
-    """Forked plot workers, already warming up; None where fork or a second core is missing
-    (or in a pool worker, which may not have children). Shut them down when done."""
+def start_plotter() -> ProcessPoolExecutor | None:
+    """A forked plot worker, already importing matplotlib; None where fork or a second core is
+    missing (or in a daemonic pool worker, which may not have children). Shut it down when
+    done (``with``)."""
     if (
         (os.cpu_count() or 1) < 2
         or "fork" not in multiprocessing.get_all_start_methods()
         or multiprocessing.current_process().daemon
     ):
         return None
-    # Forked (not spawned): a worker starts with this process's imports and needs no
-    # `robustarm` import of its own. The initializer runs in every worker as it starts.
-    plotters = ProcessPoolExecutor(
-        WORKERS, mp_context=multiprocessing.get_context("fork"), initializer=_warm
+    plotter = ProcessPoolExecutor(
+        1, mp_context=multiprocessing.get_context("fork"), initializer=_warm
     )
-    plotters.submit(int)  # with fork, the first job starts every worker: now, not at the plots
-    return plotters
+    plotter.submit(int)  # with fork, the first job starts the worker: now, not at the plots
+    return plotter
 
 
-def _save(kind: str, result: Result, path: Path, title: str, notes: str, Q: Array | None) -> None:
+def _draw(jobs: list[Job]) -> None:
     from robustarm.output.plots.run import save_plot
 
-    save_plot(kind, result, path, title=title, notes=notes, Q=Q)
+    for kind, result, path, title, notes, Q in jobs:
+        save_plot(kind, result, path, title=title, notes=notes, Q=Q)
+
+
+def _draw_in_two(jobs: list[Job]) -> None:
+    """In the plot worker: every other plot in a forked copy of it (warm, and on the second
+    core), the rest here; a failure in either is an error here."""
+    pid = os.fork()
+    if pid == 0:  # the copy: draw, then leave without running the parent's exit handlers
+        status = 0
+        try:
+            _draw(jobs[1::2])
+        except BaseException:
+            traceback.print_exc()
+            status = 1
+        os._exit(status)
+    try:
+        _draw(jobs[::2])
+    finally:
+        _, status = os.waitpid(pid, 0)
+    if status != 0:
+        raise RuntimeError("drawing a plot failed in the forked plot process (traceback above)")
 
 
 def save_plots(
@@ -65,23 +89,20 @@ def save_plots(
     title: str = "",
     notes: str = "",
     Q: Array | None = None,
-    plotters: ProcessPoolExecutor | None = None,
+    plotter: ProcessPoolExecutor | None = None,
 ) -> list[Path]:
-    """Write every available plot of a run as ``<kind>.png`` into ``folder``, by ``plotters``
-    (:func:`start_plotters`) where given, else in this process."""
+    """Write every available plot of a run as ``<kind>.png`` into ``folder``, by ``plotter``
+    (:func:`start_plotter`) where given, else in this process."""
     kinds = available_plots(result)
     paths = [Path(folder) / f"{kind}.png" for kind in kinds]
-    jobs: list[tuple[Any, ...]] = [
+    jobs: list[Any] = [
         (kind, result, path, title, notes, Q) for kind, path in zip(kinds, paths, strict=True)
     ]
-    if plotters is None:
-        for job in jobs:
-            _save(*job)
-        return paths
-    drawn: list[Future[None]] = [plotters.submit(_save, *job) for job in jobs]
-    for future in drawn:
-        future.result()  # re-raises a worker's error, if any
+    if plotter is None:
+        _draw(jobs)
+    else:
+        plotter.submit(_draw_in_two, jobs).result()  # re-raises the worker's error, if any
     return paths
 
 
-__all__ = ["available_plots", "save_plots", "start_plotters"]
+__all__ = ["available_plots", "save_plots", "start_plotter"]

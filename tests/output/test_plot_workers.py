@@ -1,0 +1,48 @@
+"""The run plots drawn by the forked plot worker: the same files as drawn in-process, and a
+failure in either forked process is an error, not a missing PNG."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robustarm.output.plots.workers import available_plots, save_plots, start_plotter
+from robustarm.result import Result
+
+
+def _result() -> Result:
+    t = np.linspace(0.0, 2.0, 401)
+    wave = np.sin(np.outer(t, [1.0, 2.0]))
+    return Result(
+        t=t, q=wave, dq=wave, q_ref=2 * wave, dq_ref=wave, ddq_ref=wave, tau=-wave,
+        signals={"rho": t, "Vdot": -wave[:, 0]},
+    )  # fmt: skip
+
+
+def _plotter():
+    plotter = start_plotter()
+    if plotter is None:  # one core or no fork: the in-process path is the only one there is
+        pytest.fail("start_plotter() gave no worker on a machine with fork and two cores")
+    return plotter
+
+
+def test_the_worker_draws_every_plot_as_in_process(tmp_path: Path) -> None:
+    result = _result()
+    (tmp_path / "here").mkdir()
+    (tmp_path / "worker").mkdir()
+    here = save_plots(result, tmp_path / "here", title="t", notes="n")
+    with _plotter() as plotter:
+        there = save_plots(result, tmp_path / "worker", title="t", notes="n", plotter=plotter)
+    assert [p.name for p in here] == [p.name for p in there]
+    assert [p.name for p in there] == [f"{kind}.png" for kind in available_plots(result)]
+    for a, b in zip(here, there, strict=True):
+        assert b.stat().st_size > 1000
+        assert a.read_bytes() == b.read_bytes()  # the same figure, whichever process drew it
+
+
+def test_a_failing_plot_in_either_process_is_an_error(tmp_path: Path) -> None:
+    missing = tmp_path / "no such folder"  # every savefig fails: the worker's and its copy's
+    with _plotter() as plotter, pytest.raises((FileNotFoundError, RuntimeError)):
+        save_plots(_result(), missing, plotter=plotter)
