@@ -5,14 +5,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv .venv
 .venv/bin/pip install -q --disable-pip-version-check -e '.[dev,docs]'
+# An editable install compiles no bytecode (pip does for a normal one), and with
+# PYTHONDONTWRITEBYTECODE set, as on this machine, every test process would compile robustarm's
+# sources again on import: 0.8 s of each CLI test's and campaign worker's start.
+.venv/bin/python -m compileall -q src >/dev/null
 LINTED="src tests examples benchmarks scripts/docsite"
-echo "== ruff" && .venv/bin/ruff check $LINTED && .venv/bin/ruff format --check $LINTED
-echo "== mypy" && .venv/bin/mypy
-echo "== import layers" && .venv/bin/lint-imports
+echo "== ruff (at ${SECONDS} s)" && .venv/bin/ruff check $LINTED && .venv/bin/ruff format --check $LINTED
+echo "== mypy (at ${SECONDS} s)" && .venv/bin/mypy
+echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
 # Two workers, a test file each at a time (module fixtures are not built twice): the numba
 # compiles and the campaigns' worker processes keep both cores busy.
-echo "== pytest" && .venv/bin/pytest -q -n 2 --dist loadfile
+echo "== pytest (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile
 # The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above).
-echo "== notebooks" && .venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks
+echo "== notebooks (at ${SECONDS} s)" && .venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks
 # The documentation site: broken links, missing references and failing figures fail the build.
-echo "== docs" && MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q
+echo "== docs (at ${SECONDS} s)" && MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q
+echo "== done in ${SECONDS} s"

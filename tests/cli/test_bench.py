@@ -22,3 +22,13 @@ def test_an_unknown_bench_case_exits_2_naming_the_known_ones(
     err = capsys.readouterr().err
     assert "'nosuch'" in err and "two_link" in err and "controllers" in err
     assert not any(tmp_path.iterdir())  # nothing ran, nothing written
+
+
+def test_the_help_of_only_names_every_case() -> None:
+    from robustarm.bench.run import BENCHES
+
+    parser = build_parser()
+    bench = parser._subparsers._group_actions[0].choices["bench"]  # type: ignore[union-attr]
+    (only,) = [a for a in bench._actions if "--only" in a.option_strings]
+    assert only.help is not None
+    assert [name for name in BENCHES if name not in only.help] == []

@@ -16,8 +16,8 @@ def add_bench_arguments(parser: argparse.ArgumentParser) -> None:
         "--only",
         nargs="+",
         metavar="CASE",
-        help="run these cases only (two_link, batch, scara, panda, trees, startup, memory, "
-        "controllers, peers)",
+        help="run these cases only (two_link, batch, scara, panda, trees, startup, command, "
+        "memory, controllers, peers)",
     )
     parser.add_argument(
         "--out",

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from robustarm.bench.batch import bench_batch
+from robustarm.bench.command import bench_command
 from robustarm.bench.common import Row
 from robustarm.bench.options import add_bench_arguments
 from robustarm.bench.peers import bench_peers
@@ -42,6 +43,7 @@ BENCHES: dict[str, Callable[[bool], list[Row]]] = {
     "panda": bench_panda,
     "trees": bench_trees,
     "startup": bench_startup,
+    "command": bench_command,
     "memory": bench_memory,
     "controllers": bench_controllers,
     "peers": bench_peers,
