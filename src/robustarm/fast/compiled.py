@@ -125,7 +125,7 @@ def closed_form_family(module: ModuleType) -> Family:
     def inverse_dynamics(model: Any, q: Any, dq: Any, y: Any, out: Any, work: Any) -> None:
         """out = B(q) y + (C(q, q̇) q̇ + F(q̇)) + g(q), the sums in the order of models.base."""
         n = q.shape[0]
-        B, C, g = work[0:n, :n], work[n : 2 * n, :n], work[3 * n, :n]
+        B, C, g = work[0:n], work[n : 2 * n], work[3 * n]
         terms(model, q, dq, B, C, g, work)
         for i in range(n):
             by, cd = 0.0, 0.0
@@ -137,7 +137,7 @@ def closed_form_family(module: ModuleType) -> Family:
     def forward_dynamics(model: Any, q: Any, dq: Any, tau: Any, out: Any, work: Any) -> None:
         """out = B⁻¹(τ − n(q, q̇))."""
         n = q.shape[0]
-        B, C, L, g = work[0:n, :n], work[n : 2 * n, :n], work[2 * n : 3 * n, :n], work[3 * n, :n]
+        B, C, L, g = work[0:n], work[n : 2 * n], work[2 * n : 3 * n], work[3 * n]
         terms(model, q, dq, B, C, g, work)
         for i in range(n):
             cd = 0.0
@@ -148,7 +148,7 @@ def closed_form_family(module: ModuleType) -> Family:
 
     def mass_and_bias(model: Any, q: Any, dq: Any, B: Any, nb: Any, work: Any) -> None:
         n = q.shape[0]
-        C, g = work[n : 2 * n, :n], work[3 * n, :n]
+        C, g = work[n : 2 * n], work[3 * n]
         terms(model, q, dq, B, C, g, work)
         for i in range(n):
             cd = 0.0
