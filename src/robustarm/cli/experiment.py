@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -76,13 +75,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     config = _load(args)  # a bad file is refused before the simulation and plots are imported
     check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
-    from robustarm.output.plots.workers import start_plotter
+    from robustarm.output.plots.workers import plotting
 
     # Forked now, the plot worker imports matplotlib while this process builds and simulates.
-    plotter = start_plotter()
-    with contextlib.ExitStack() as stack:
-        if plotter is not None:
-            stack.enter_context(plotter)
+    with plotting() as plotter:
         import numpy as np
 
         from robustarm.output.progress import progress_bar

@@ -21,6 +21,7 @@ from robustarm.config import (
 from robustarm.config.builders import build
 from robustarm.output.folders import atomic_folder, check_replaceable
 from robustarm.output.plots.compare import COMPARE_PLOTS, comparison_figure
+from robustarm.output.plots.workers import plotting
 from robustarm.output.progress import progress_bar
 from robustarm.workflows.reproduce import comparison_table
 from robustarm.workflows.run import describe, resolved_config, run_experiment, write_run
@@ -104,10 +105,11 @@ def compare(configs: Sequence[ExperimentConfig], out: Path, *, force: bool = Fal
             comparison_figure(kind, runs, title=f"{kind}: {what}").savefig(
                 folder / f"{kind}.png", dpi=110
             )
-        for experiment, result in made:
-            run_folder = folder / experiment.config.name
-            run_folder.mkdir()
-            write_run(run_folder, experiment, result)
+        with plotting() as plotter:
+            for experiment, result in made:
+                run_folder = folder / experiment.config.name
+                run_folder.mkdir()
+                write_run(run_folder, experiment, result, plotter=plotter)
         # The runs' descriptions go here, not into the plots' footnotes: ten don't fit there.
         runs_list = "\n".join(f"- **{e.config.name}**: {describe(e)}" for e, _ in made)
         text = f"{table}\n\n## The runs\n\n{runs_list}\n"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -15,6 +16,7 @@ from robustarm.experiments import FIGURES, bundled_experiments
 from robustarm.metrics import SETTLING_TOLERANCE
 from robustarm.output.folders import atomic_folder, prepare_output_root
 from robustarm.output.plots.run import figure
+from robustarm.output.plots.workers import plotting
 from robustarm.output.progress import progress_bar
 from robustarm.output.report import write_index, write_report
 from robustarm.result import Result
@@ -65,36 +67,49 @@ def reproduce(names: Sequence[str], out: Path, *, force: bool = False) -> list[d
     prepare_output_root(out, force=force)  # refuses a foreign folder before anything is simulated
     runs: dict[str, tuple[Experiment, Result]] = {}
     rows = []
-    for name in tqdm(names, desc="figures", unit="figure", disable=None):
-        spec = FIGURES[name]
-        fig, made = draw_figure(name, runs)
-        with atomic_folder(out / name, force=force) as folder:
-            fig.savefig(folder / f"{name}.png", dpi=110)
-            lines = [f"# {spec.caption}", "", f"Made by `robustarm reproduce {name}`."]
-            for label, experiment, result in made:
-                run_folder = folder / experiment.config.name
-                run_folder.mkdir()
-                write_run(run_folder, experiment, result, title=spec.caption)
-                lines += [
-                    "",
-                    f"## {label or experiment.config.name}",
-                    "",
-                    f"Bundled experiment `{experiment.config.name}` (resolved file: "
-                    f"`{experiment.config.name}/config.toml`). {experiment.config.notes}",
-                    "",
-                    f"Parameters: {describe(experiment)}.",
-                ]
-                rows.append(
-                    {"figure": name, "experiment": experiment.config.name, **result.metrics()}
-                )
-            if len(made) > 1:
-                table = comparison_table([(label, result) for label, _, result in made])
-                (folder / "comparison.md").write_text(table + "\n", encoding="utf-8")
-                lines += ["", "## Comparison", "", table]
-            (folder / "NOTES.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    with plotting() as plotter:
+        for name in tqdm(names, desc="figures", unit="figure", disable=None):
+            rows += _make_figure(name, runs, out, force=force, plotter=plotter)
     for name in names:  # reports last: each sees its finished folder, the index all of them
         write_report(out / name, force=force)
     write_index(out, force=force)
+    return rows
+
+
+def _make_figure(
+    name: str,
+    runs: dict[str, tuple[Experiment, Result]],
+    out: Path,
+    *,
+    force: bool,
+    plotter: ProcessPoolExecutor | None,
+) -> list[dict[str, Any]]:
+    """One figure's folder: the figure, a run folder per experiment, NOTES.md; its rows."""
+    rows = []
+    spec = FIGURES[name]
+    fig, made = draw_figure(name, runs)
+    with atomic_folder(out / name, force=force) as folder:
+        fig.savefig(folder / f"{name}.png", dpi=110)
+        lines = [f"# {spec.caption}", "", f"Made by `robustarm reproduce {name}`."]
+        for label, experiment, result in made:
+            run_folder = folder / experiment.config.name
+            run_folder.mkdir()
+            write_run(run_folder, experiment, result, title=spec.caption, plotter=plotter)
+            lines += [
+                "",
+                f"## {label or experiment.config.name}",
+                "",
+                f"Bundled experiment `{experiment.config.name}` (resolved file: "
+                f"`{experiment.config.name}/config.toml`). {experiment.config.notes}",
+                "",
+                f"Parameters: {describe(experiment)}.",
+            ]
+            rows.append({"figure": name, "experiment": experiment.config.name, **result.metrics()})
+        if len(made) > 1:
+            table = comparison_table([(label, result) for label, _, result in made])
+            (folder / "comparison.md").write_text(table + "\n", encoding="utf-8")
+            lines += ["", "## Comparison", "", table]
+        (folder / "NOTES.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     return rows
 
 

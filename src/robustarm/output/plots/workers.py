@@ -12,9 +12,11 @@ run. Without fork or a second core the plots are drawn in-process.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import traceback
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -53,6 +55,18 @@ def start_plotter() -> ProcessPoolExecutor | None:
     )
     plotter.submit(int)  # with fork, the first job starts the worker: now, not at the plots
     return plotter
+
+
+@contextlib.contextmanager
+def plotting() -> Iterator[ProcessPoolExecutor | None]:
+    """``with plotting() as plotter:`` :func:`start_plotter`'s worker for a command's run
+    folders (None: draw in-process), shut down when the block ends."""
+    plotter = start_plotter()
+    if plotter is None:
+        yield None
+        return
+    with plotter:
+        yield plotter
 
 
 def _draw(jobs: list[Job]) -> None:
@@ -105,4 +119,4 @@ def save_plots(
     return paths
 
 
-__all__ = ["available_plots", "save_plots", "start_plotter"]
+__all__ = ["available_plots", "plotting", "save_plots", "start_plotter"]

@@ -14,6 +14,7 @@ import numpy as np
 import pyarrow as pa  # type: ignore[import-untyped]
 
 from robustarm.output.folders import atomic_folder
+from robustarm.output.plots.workers import plotting
 from robustarm.workflows.campaign import storage
 from robustarm.workflows.campaign.resolved import Campaign
 from robustarm.workflows.campaign.sampling import run_spec
@@ -36,8 +37,8 @@ def _worst(out: Path, table: pa.Table, campaign: Campaign, errors: np.ndarray) -
     title = f"{campaign.name}: worst run {worst} ({spec.point.label}, sample {spec.sample})"
     sampled = ", ".join(f"{k} = {v:.4g}" for k, v in spec.sampled)
     notes = (f"sampled: {sampled}; " if sampled else "") + describe(experiment)
-    with atomic_folder(out / "worst_run") as folder:
-        write_run(folder, experiment, result, title=title)
+    with atomic_folder(out / "worst_run") as folder, plotting() as plotter:
+        write_run(folder, experiment, result, title=title, plotter=plotter)
     path = out / "worst_error.png"
     from robustarm.output.plots.run import figure
     from robustarm.workflows.campaign.plots import DPI
