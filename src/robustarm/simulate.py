@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -32,13 +31,12 @@ from robustarm.fast.packing import ENGINES, Engine, prepare
 from robustarm.hardware.sensors import Sensors
 from robustarm.integrators import rk4_step_timed
 from robustarm.options import (
-    BOUND_EXCEEDED,
     OK,
-    STATE_NOT_FINITE,
-    TORQUE_NOT_FINITE,
     check_options,
     divergence_message,
     run_bytes,
+    state_status,
+    torque_status,
 )
 from robustarm.plant import Plant
 from robustarm.resources import check_memory
@@ -292,8 +290,9 @@ def _simulate_reference(
                 signals[key].append(getattr(state, key))
             if extra:
                 _log_conditions(extra, q_read, dq_read, command, arriving, tau, segment, t)
-            if not math.isfinite(np.sum(command)) and not np.isfinite(command).all():
-                status, stop = TORQUE_NOT_FINITE, k + 1
+            status = torque_status(np.asarray(command, dtype=float))
+            if status != OK:
+                stop = k + 1
                 break
             if k == steps:
                 break
@@ -303,12 +302,9 @@ def _simulate_reference(
             dynamics = _held_dynamics(segment, tau_held)
             for j in range(substeps):
                 x = rk4_step_timed(dynamics, t + j * h, x, h)
-            largest = np.abs(x).max()  # NaN or inf when the state is not finite
-            if not np.isfinite(largest):
-                status, stop = STATE_NOT_FINITE, k + 1
-                break
-            if largest > divergence_bound:
-                status, stop = BOUND_EXCEEDED, k + 1
+            status = state_status(x, divergence_bound)
+            if status != OK:
+                stop = k + 1
                 break
             q, dq = x[:n], x[n:]
             if progress is not None and (k + 1) % 1000 == 0:

@@ -30,7 +30,8 @@ from numba.extending import overload, register_jitable
 # The kernels of these modules are marked when they are imported; import them before the
 # registration below (the models' and laws' own come with the imports that follow).
 import robustarm.integrators
-import robustarm.metrics  # noqa: F401
+import robustarm.metrics
+import robustarm.options  # noqa: F401
 from robustarm import kernels as ops
 from robustarm.control import base as control_base
 from robustarm.control import gains as control_gains

@@ -31,7 +31,7 @@ from robustarm.fast.compiled import FAMILIES, GAINS, OPTIONS, RHO_LAWS, state_de
 from robustarm.fast.packing import CT, LAWS, PD_PLUS, ROBUST
 from robustarm.integrators import rk4_combine, rk4_stage
 from robustarm.metrics import accumulate_sample
-from robustarm.options import BOUND_EXCEEDED, OK, STATE_NOT_FINITE, TORQUE_NOT_FINITE
+from robustarm.options import OK, state_status, torque_status
 
 
 def _make_run_one(law: int, stamp: int) -> Any:
@@ -128,9 +128,9 @@ def _make_run_one(law: int, stamp: int) -> Any:
                         for j in range(n):
                             signals[i * n + j, r] = Kpm[i, j]
                             signals[n * n + i * n + j, r] = Kdm[i, j]
-            for i in range(n):
-                if not np.isfinite(tau[i]):
-                    return TORQUE_NOT_FINITE, k, rho
+            status = torque_status(tau)
+            if status != OK:
+                return status, k, rho
             if k == steps:
                 break
             # The torque is held over [t_k, t_{k+1}); RK4 with `substeps` steps (ZOH).
@@ -147,13 +147,9 @@ def _make_run_one(law: int, stamp: int) -> Any:
                     state_derivative(plant, xs, tau, ks[stage], work)
                 for i in range(2 * n):
                     x[i] = rk4_combine(x[i], h, ks[0, i], ks[1, i], ks[2, i], ks[3, i])
-            largest = 0.0
-            for i in range(2 * n):
-                if not np.isfinite(x[i]):
-                    return STATE_NOT_FINITE, k, rho
-                largest = max(largest, abs(x[i]))
-            if largest > bound:
-                return BOUND_EXCEEDED, k, rho
+            status = state_status(x, bound)
+            if status != OK:
+                return status, k, rho
         return OK, steps, rho
 
     return run_one
