@@ -46,3 +46,14 @@ def test_a_failing_plot_in_either_process_is_an_error(tmp_path: Path) -> None:
     missing = tmp_path / "no such folder"  # every savefig fails: the worker's and its copy's
     with _plotter() as plotter, pytest.raises((FileNotFoundError, RuntimeError)):
         save_plots(_result(), missing, plotter=plotter)
+
+
+def test_an_error_while_the_worker_draws_waits_for_it_before_it_is_raised(tmp_path: Path) -> None:
+    from robustarm.output.plots.workers import plots_drawn
+
+    result = _result()
+    with _plotter() as plotter:
+        with pytest.raises(OSError), plots_drawn(result, tmp_path, plotter=plotter) as paths:
+            raise OSError("the run's other files could not be written")
+        # By the time the error is out, the worker has finished: nothing writes here any more.
+        assert all(path.exists() for path in paths)

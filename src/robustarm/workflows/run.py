@@ -27,7 +27,7 @@ from robustarm.config.builders import Experiment, build
 from robustarm.config.builders.conditions import describe_conditions
 from robustarm.config.builders.robot import PAYLOAD_FIELD
 from robustarm.control import RobustInverseDynamics
-from robustarm.output.plots.workers import save_plots
+from robustarm.output.plots.workers import plots_drawn
 from robustarm.result import Result
 from robustarm.simulate import run_simulation
 
@@ -127,15 +127,10 @@ def write_run(
     """Fill an existing folder with the run's config, series, metrics and plots (drawn by
     ``plotter``, :func:`robustarm.output.plots.workers.start_plotter`, where given)."""
     folder = Path(folder)
-    config = resolved_config(experiment)
-    (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")
-    result.save(folder)
-    notes = describe(experiment)
-    save_plots(
-        result,
-        folder,
-        title=title or experiment.config.name,
-        notes=notes,
-        Q=lyapunov_of(experiment),
-        plotter=plotter,
-    )
+    title = title or experiment.config.name
+    notes, Q = describe(experiment), lyapunov_of(experiment)
+    # With a plotter the plots are drawn while the other files are written.
+    with plots_drawn(result, folder, title=title, notes=notes, Q=Q, plotter=plotter):
+        config = resolved_config(experiment)
+        (folder / "config.toml").write_text(dump_experiment(config), encoding="utf-8")
+        result.save(folder)

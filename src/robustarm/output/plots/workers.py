@@ -17,6 +17,7 @@ import multiprocessing
 import os
 import traceback
 from collections.abc import Iterator
+from concurrent import futures
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -96,6 +97,38 @@ def _draw_in_two(jobs: list[Job]) -> None:
         raise RuntimeError("drawing a plot failed in the forked plot process (traceback above)")
 
 
+@contextlib.contextmanager
+def plots_drawn(
+    result: Result,
+    folder: Path,
+    *,
+    title: str = "",
+    notes: str = "",
+    Q: Array | None = None,
+    plotter: ProcessPoolExecutor | None = None,
+) -> Iterator[list[Path]]:
+    """``with plots_drawn(...) as paths:`` every available plot of a run as ``<kind>.png`` in
+    ``folder``, drawn by ``plotter`` (:func:`start_plotter`) while the block runs (the run's
+    other files are written meanwhile), or in this process when the block ends; they are all
+    written, or the error raised, by the time it has ended."""
+    kinds = available_plots(result)
+    paths = [Path(folder) / f"{kind}.png" for kind in kinds]
+    jobs: list[Any] = [
+        (kind, result, path, title, notes, Q) for kind, path in zip(kinds, paths, strict=True)
+    ]
+    drawing = None if plotter is None else plotter.submit(_draw_in_two, jobs)
+    try:
+        yield paths
+    except BaseException:
+        if drawing is not None:  # never leave the worker writing into a folder being removed
+            futures.wait([drawing])
+        raise
+    if drawing is None:
+        _draw(jobs)
+    else:
+        drawing.result()  # re-raises the worker's error, if any
+
+
 def save_plots(
     result: Result,
     folder: Path,
@@ -105,18 +138,11 @@ def save_plots(
     Q: Array | None = None,
     plotter: ProcessPoolExecutor | None = None,
 ) -> list[Path]:
-    """Write every available plot of a run as ``<kind>.png`` into ``folder``, by ``plotter``
-    (:func:`start_plotter`) where given, else in this process."""
-    kinds = available_plots(result)
-    paths = [Path(folder) / f"{kind}.png" for kind in kinds]
-    jobs: list[Any] = [
-        (kind, result, path, title, notes, Q) for kind, path in zip(kinds, paths, strict=True)
-    ]
-    if plotter is None:
-        _draw(jobs)
-    else:
-        plotter.submit(_draw_in_two, jobs).result()  # re-raises the worker's error, if any
+    """Write every available plot of a run as ``<kind>.png`` into ``folder`` (see
+    :func:`plots_drawn`); the paths."""
+    with plots_drawn(result, folder, title=title, notes=notes, Q=Q, plotter=plotter) as paths:
+        pass
     return paths
 
 
-__all__ = ["available_plots", "plotting", "save_plots", "start_plotter"]
+__all__ = ["available_plots", "plots_drawn", "plotting", "save_plots", "start_plotter"]
