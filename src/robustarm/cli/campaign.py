@@ -12,11 +12,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from robustarm.cli.options import add_set_option
+from robustarm.cli.options import EXIT_INTERRUPTED, add_set_option
 from robustarm.config import ConfigError
 
 EXIT_FAILED_CHUNKS = 1
-EXIT_INTERRUPTED = 130
 
 _DESCRIPTION = """\
 Run a robustness campaign (Monte Carlo over uncertain plant parameters and sweeps over any

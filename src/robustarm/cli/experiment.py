@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from robustarm.cli.options import add_force_option, add_set_option
+from robustarm.cli.options import EXIT_INTERRUPTED, add_force_option, add_set_option
 from robustarm.experiments import bundled_experiments, resolve_experiment
 
 if TYPE_CHECKING:
@@ -84,8 +85,12 @@ def cmd_run(args: argparse.Namespace) -> int:
         from robustarm.output.progress import progress_bar
         from robustarm.workflows.run import run_experiment, write_run
 
-        with progress_bar(config.name) as progress:
-            experiment, result = run_experiment(config, progress=progress)
+        try:
+            with progress_bar(config.name) as progress:
+                experiment, result = run_experiment(config, progress=progress)
+        except KeyboardInterrupt:
+            print(f"robustarm run: interrupted; nothing was written to {args.out}", file=sys.stderr)
+            return EXIT_INTERRUPTED
         with atomic_folder(args.out, force=args.force) as folder:
             write_run(folder, experiment, result, plotter=plotter)
     metrics = result.metrics()

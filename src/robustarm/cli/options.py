@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+# A command stopped by Ctrl-C, after saying what it kept (the shell's 128 + SIGINT).
+EXIT_INTERRUPTED = 130
+
 
 def add_set_option(parser: argparse.ArgumentParser, what: str) -> None:
     """``--set KEY=VALUE`` (repeatable) into ``args.overrides``; ``what`` completes its help."""

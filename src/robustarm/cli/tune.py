@@ -12,10 +12,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from robustarm.cli.options import add_set_option
+from robustarm.cli.options import EXIT_INTERRUPTED, add_set_option
 from robustarm.config import ConfigError
-
-EXIT_INTERRUPTED = 130
 
 _DESCRIPTION = """\
 Tune a design (gains, the rho law's options, any experiment field) so that it holds over a set

@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import os
+import signal
 import traceback
 from collections.abc import Iterator
 from concurrent import futures
@@ -36,8 +37,10 @@ def available_plots(result: Result) -> list[str]:
 
 
 def _warm() -> None:
-    """The worker's first act: import matplotlib and the plots. (Drawing a throw-away figure
-    as well, to load the fonts, measured slower: it competes for the cores with the run.)"""
+    """The worker's first act: leave Ctrl-C to the command (which shuts the worker down and
+    says what it kept) and import matplotlib and the plots. (Drawing a throw-away figure as
+    well, to load the fonts, measured slower: it competes for the cores with the run.)"""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     import robustarm.output.plots.run  # noqa: F401
 
 
