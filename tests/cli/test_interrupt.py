@@ -1,5 +1,6 @@
-"""Ctrl-C during ``robustarm run``: one line, exit status 130, no folder — and no traceback from
-the plot worker that was importing matplotlib beside the run."""
+"""Ctrl-C during ``robustarm run``, ``compare`` or ``reproduce``: one line saying what was kept,
+exit status 130, no half-written folder — and no traceback from the plot worker that was
+importing matplotlib beside the runs."""
 
 from __future__ import annotations
 
@@ -12,13 +13,25 @@ from pathlib import Path
 
 import pytest
 
+from robustarm.output.folders import MARKER
+
 
 @pytest.mark.slow
-def test_ctrl_c_during_a_run_says_one_line_and_leaves_no_folder(tmp_path: Path) -> None:
-    out = tmp_path / "run"
-    # The reference loop (sensors) over 300 s takes minutes: it is surely still running.
-    command = [sys.executable, "-m", "robustarm", "run", "seed_noisy",
-               "--set", "simulation.t_final=300", "--out", str(out)]  # fmt: skip
+@pytest.mark.parametrize(
+    ("arguments", "said"),
+    [
+        # The reference loop (sensors) over 300 s takes minutes: it is surely still running.
+        (["run", "seed_noisy", "--set", "simulation.t_final=300"], "nothing was written to"),
+        (["compare", "seed_noisy_compare"], "nothing was written to"),  # 13 reference runs
+        (["reproduce"], "the figures already made are kept in"),
+    ],
+    ids=["run", "compare", "reproduce"],
+)
+def test_ctrl_c_says_one_line_and_leaves_no_half_written_folder(
+    tmp_path: Path, arguments: list[str], said: str
+) -> None:
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "robustarm", *arguments, "--out", str(out)]
     process = subprocess.Popen(
         command,
         stdout=subprocess.PIPE,
@@ -37,6 +50,10 @@ def test_ctrl_c_during_a_run_says_one_line_and_leaves_no_folder(tmp_path: Path) 
             os.killpg(process.pid, signal.SIGKILL)
     assert process.returncode == 130, err
     lines = [line for line in err.splitlines() if line.strip()]
-    assert lines[-1] == f"robustarm run: interrupted; nothing was written to {out}"
+    assert lines[-1] == f"robustarm {arguments[0]}: interrupted; {said} {out}"
     assert "Traceback" not in err
-    assert not out.exists()
+    if arguments[0] == "reproduce":  # whole figure folders only, each with its NOTES.md
+        for entry in out.iterdir() if out.exists() else ():
+            assert entry.name == MARKER or (entry / "NOTES.md").exists(), entry
+    else:
+        assert not out.exists()

@@ -123,6 +123,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
             load_experiment(resolve_experiment(name), tuple(args.overrides))
             for name in args.experiments
         ]
-    print(compare(configs, args.out, force=args.force))
+    try:
+        table = compare(configs, args.out, force=args.force)
+    except KeyboardInterrupt:
+        print(f"robustarm compare: interrupted; nothing was written to {args.out}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    print(table)
     print(f"wrote {args.out}")
     return 0

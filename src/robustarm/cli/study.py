@@ -4,10 +4,11 @@ of motion, the built-in robots."""
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
-from robustarm.cli.options import add_force_option
+from robustarm.cli.options import EXIT_INTERRUPTED, add_force_option
 from robustarm.config import ConfigError
 from robustarm.experiments import FIGURES
 
@@ -66,7 +67,14 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
             f"unknown figure {unknown[0]!r}: expected one of {', '.join(FIGURES)} "
             "(robustarm reproduce --list)"
         )
-    rows = reproduce(args.figures or list(FIGURES), args.out, force=args.force)
+    try:
+        rows = reproduce(args.figures or list(FIGURES), args.out, force=args.force)
+    except KeyboardInterrupt:
+        print(
+            f"robustarm reproduce: interrupted; the figures already made are kept in {args.out}",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     print(metrics_table(rows))
     print(f"wrote {args.out}")
     return 0
