@@ -14,8 +14,10 @@ echo "== ruff (at ${SECONDS} s)" && .venv/bin/ruff check $LINTED && .venv/bin/ru
 echo "== mypy (at ${SECONDS} s)" && .venv/bin/mypy
 echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
 # Two workers, a test file each at a time (module fixtures are not built twice): the numba
-# compiles and the campaigns' worker processes keep both cores busy.
-echo "== pytest (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile
+# compiles and the campaigns' worker processes keep both cores busy (--dist worksteal measured far
+# slower: module fixtures built twice, the same loops compiled by both workers). The slowest
+# tests are listed, for whoever sizes CI next.
+echo "== pytest (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile --durations=15
 # The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above).
 echo "== notebooks (at ${SECONDS} s)" && .venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks
 # The documentation site: broken links, missing references and failing figures fail the build.
