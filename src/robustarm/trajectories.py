@@ -81,14 +81,18 @@ class Sinusoid:
         return len(self.offset)
 
     def __call__(self, t: float | Array) -> Reference:
-        t = np.asarray(t, dtype=float)[..., None]
-        A, w = np.asarray(self.amplitude), np.asarray(self.omega)
-        angle = w * t + np.asarray(self.phase)
+        t = np.asarray(t, dtype=float)
+        # Joint-major (n, *t.shape): numpy's inner loops then run along time. Time-major
+        # (..., n) gave each inner loop n = 2 elements, and a 10 s run's references took 1.3 ms
+        # of a 10 ms run. The same operations per element, so the same numbers.
+        column = (-1,) + (1,) * t.ndim
+        A, w = np.reshape(self.amplitude, column), np.reshape(self.omega, column)
+        angle = w * t + np.reshape(np.asarray(self.phase, dtype=float), column)
         cos = np.cos(angle)  # once: a run evaluates every sample's reference up front
         return Reference(
-            q=np.asarray(self.offset) + A * cos,
-            dq=-A * w * np.sin(angle),
-            ddq=-A * w**2 * cos,
+            q=np.moveaxis(np.reshape(self.offset, column) + A * cos, 0, -1),
+            dq=np.moveaxis(-A * w * np.sin(angle), 0, -1),
+            ddq=np.moveaxis(-A * w**2 * cos, 0, -1),
         )
 
 
