@@ -82,18 +82,23 @@ class Sinusoid:
 
     def __call__(self, t: float | Array) -> Reference:
         t = np.asarray(t, dtype=float)
-        # Joint-major (n, *t.shape): numpy's inner loops then run along time. Time-major
-        # (..., n) gave each inner loop n = 2 elements, and a 10 s run's references took 1.3 ms
-        # of a 10 ms run. The same operations per element, so the same numbers.
+        n = len(self.offset)
+        # Computed joint-major, written time-major: numpy's inner loops run along time (with
+        # arrays (..., n) each inner loop had n = 2 elements, and a 10 s run's references took
+        # 1.3 ms of a 10 ms run), and q, q̇, q̈ come out C-contiguous, as the loops read them.
+        # The same operations per element as q = offset + A cos, q̇ = (−A ω) sin, q̈ = (−A ω²) cos.
         column = (-1,) + (1,) * t.ndim
         A, w = np.reshape(self.amplitude, column), np.reshape(self.omega, column)
         angle = w * t + np.reshape(np.asarray(self.phase, dtype=float), column)
-        cos = np.cos(angle)  # once: a run evaluates every sample's reference up front
-        return Reference(
-            q=np.moveaxis(np.reshape(self.offset, column) + A * cos, 0, -1),
-            dq=np.moveaxis(-A * w * np.sin(angle), 0, -1),
-            ddq=np.moveaxis(-A * w**2 * cos, 0, -1),
-        )
+        q, dq, ddq = (np.empty((*t.shape, n)) for _ in range(3))
+        q_j, dq_j, ddq_j = (np.moveaxis(a, -1, 0) for a in (q, dq, ddq))  # (n, ...) views
+        np.cos(angle, out=ddq_j)  # once: a run evaluates every sample's reference up front
+        np.multiply(A, ddq_j, out=q_j)
+        q_j += np.reshape(self.offset, column)
+        np.sin(angle, out=dq_j)
+        dq_j *= -A * w
+        ddq_j *= -A * w**2
+        return Reference(q=q, dq=dq, ddq=ddq)
 
 
 def seed_reference() -> Sinusoid:
