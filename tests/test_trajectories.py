@@ -58,3 +58,21 @@ def test_bad_trajectories() -> None:
         Sinusoid((0, 0), (1,), (1, 1))
     with pytest.raises(ValueError, match="increasing"):
         Quintic((1.0, 1.0), ((0,), (1,)))
+
+
+@pytest.mark.parametrize("shape", [(), (1,), (10001,), (7, 5), (0,)])
+def test_sinusoid_is_its_formula_bit_for_bit_and_c_contiguous(shape: tuple[int, ...]) -> None:
+    # The evaluation is joint-major for speed; each element must still be exactly
+    # offset + A cos(ωt + φ), (−A ω) sin(ωt + φ), (−A ω²) cos(ωt + φ), time-major (..., n).
+    traj = Sinusoid(
+        offset=(0.1, -0.2, 0.3), amplitude=(0.5, 0.1, 2.0), omega=(1.3, 7.0, 0.2),
+        phase=(0.3, 1.0, -2.0),
+    )  # fmt: skip
+    t = np.random.default_rng(3).uniform(0.0, 10.0, size=shape)
+    A, w, phi = np.array(traj.amplitude), np.array(traj.omega), np.array(traj.phase)
+    angle = w * t[..., None] + phi
+    expected = (np.array(traj.offset) + A * np.cos(angle), -A * w * np.sin(angle),
+                -A * w**2 * np.cos(angle))  # fmt: skip
+    for got, want in zip(traj(t), expected, strict=True):
+        assert got.shape == (*shape, 3) and got.flags["C_CONTIGUOUS"]
+        assert np.array_equal(got, want)
