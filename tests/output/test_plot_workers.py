@@ -57,3 +57,27 @@ def test_an_error_while_the_worker_draws_waits_for_it_before_it_is_raised(tmp_pa
             raise OSError("the run's other files could not be written")
         # By the time the error is out, the worker has finished: nothing writes here any more.
         assert all(path.exists() for path in paths)
+
+
+def test_ctrl_c_while_the_worker_draws_waits_for_it_before_it_is_raised(tmp_path: Path) -> None:
+    import signal
+
+    from robustarm.output.plots.workers import plots_drawn
+
+    def interrupt(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        with _plotter() as plotter:
+            with (
+                pytest.raises(KeyboardInterrupt),
+                plots_drawn(_result(), tmp_path, plotter=plotter) as paths,
+            ):
+                # Fires while the block's end waits for the drawing (a few tenths of a s).
+                signal.setitimer(signal.ITIMER_REAL, 0.05)
+            # The caller would now remove the folder: the worker must have finished with it.
+            assert all(path.exists() for path in paths)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)

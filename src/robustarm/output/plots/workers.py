@@ -122,14 +122,16 @@ def plots_drawn(
     drawing = None if plotter is None else plotter.submit(_draw_in_two, jobs)
     try:
         yield paths
+        if drawing is None:
+            _draw(jobs)
+        else:
+            drawing.result()  # re-raises the worker's error, if any
     except BaseException:
-        if drawing is not None:  # never leave the worker writing into a folder being removed
+        # An error in the block, or Ctrl-C while waiting: the caller is about to remove the
+        # folder, so let the worker finish first rather than write into a folder being removed.
+        if drawing is not None:
             futures.wait([drawing])
         raise
-    if drawing is None:
-        _draw(jobs)
-    else:
-        drawing.result()  # re-raises the worker's error, if any
 
 
 def save_plots(
