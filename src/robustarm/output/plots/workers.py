@@ -2,12 +2,13 @@
 
 matplotlib's import (about 0.55 s here) costs more than simulating a 10 s run.
 :func:`start_plotter` forks the worker as soon as a command knows it will draw, so it imports
-matplotlib while the run is built and simulated; :func:`save_plots` then hands it the plots,
-and it forks once more to draw half of them in a copy of itself, which starts with matplotlib
-imported. The process that simulates never imports matplotlib. Measured on 2 cores (warm
-``robustarm run seed_adaptive_k1000``): 1.8-2.0 s, against 2.1-2.4 s with two workers that
-each import matplotlib (competing with the run for the cores) and 3.2-3.4 s drawing after the
-run. Without fork or a second core the plots are drawn in-process.
+matplotlib while the run is built and simulated; :func:`plots_drawn` then hands it the plots
+while the run's other files are written, and the worker forks once more to draw half of them in
+a copy of itself, which starts with matplotlib imported. The process that simulates never
+imports matplotlib. Measured on 2 cores (warm ``robustarm run seed_adaptive_k1000``, end to
+end): 1.55-1.99 s, against 2.1-2.4 s with two workers that each import matplotlib (competing
+with the run for the cores) and 3.2-3.4 s drawing after the run. Without fork or a second core
+the plots are drawn in-process.
 """
 
 from __future__ import annotations
