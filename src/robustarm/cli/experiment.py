@@ -88,11 +88,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         try:
             with progress_bar(config.name) as progress:
                 experiment, result = run_experiment(config, progress=progress)
+            with atomic_folder(args.out, force=args.force) as folder:  # whole, or not there
+                write_run(folder, experiment, result, plotter=plotter)
         except KeyboardInterrupt:
             print(f"robustarm run: interrupted; nothing was written to {args.out}", file=sys.stderr)
             return EXIT_INTERRUPTED
-        with atomic_folder(args.out, force=args.force) as folder:
-            write_run(folder, experiment, result, plotter=plotter)
     metrics = result.metrics()
     print(f"wrote {args.out}")
     for key in ("late_rms_error", "late_max_error", "max_torque", "torque_total_variation"):
