@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robustarm.output.plots.workers import available_plots, save_plots, start_plotter
+from robustarm.output.plots.workers import available_plots, plots_drawn, start_plotter
 from robustarm.result import Result
 
 
@@ -32,9 +32,13 @@ def test_the_worker_draws_every_plot_as_in_process(tmp_path: Path) -> None:
     result = _result()
     (tmp_path / "here").mkdir()
     (tmp_path / "worker").mkdir()
-    here = save_plots(result, tmp_path / "here", title="t", notes="n")
-    with _plotter() as plotter:
-        there = save_plots(result, tmp_path / "worker", title="t", notes="n", plotter=plotter)
+    with plots_drawn(result, tmp_path / "here", title="t", notes="n") as here:
+        pass
+    with (
+        _plotter() as plotter,
+        plots_drawn(result, tmp_path / "worker", title="t", notes="n", plotter=plotter) as there,
+    ):
+        pass
     assert [p.name for p in here] == [p.name for p in there]
     assert [p.name for p in there] == [f"{kind}.png" for kind in available_plots(result)]
     for a, b in zip(here, there, strict=True):
@@ -44,13 +48,15 @@ def test_the_worker_draws_every_plot_as_in_process(tmp_path: Path) -> None:
 
 def test_a_failing_plot_in_either_process_is_an_error(tmp_path: Path) -> None:
     missing = tmp_path / "no such folder"  # every savefig fails: the worker's and its copy's
-    with _plotter() as plotter, pytest.raises((FileNotFoundError, RuntimeError)):
-        save_plots(_result(), missing, plotter=plotter)
+    with (
+        _plotter() as plotter,
+        pytest.raises((FileNotFoundError, RuntimeError)),
+        plots_drawn(_result(), missing, plotter=plotter),
+    ):
+        pass
 
 
 def test_an_error_while_the_worker_draws_waits_for_it_before_it_is_raised(tmp_path: Path) -> None:
-    from robustarm.output.plots.workers import plots_drawn
-
     result = _result()
     with _plotter() as plotter:
         with pytest.raises(OSError), plots_drawn(result, tmp_path, plotter=plotter) as paths:
@@ -61,8 +67,6 @@ def test_an_error_while_the_worker_draws_waits_for_it_before_it_is_raised(tmp_pa
 
 def test_ctrl_c_while_the_worker_draws_waits_for_it_before_it_is_raised(tmp_path: Path) -> None:
     import signal
-
-    from robustarm.output.plots.workers import plots_drawn
 
     def interrupt(signum: int, frame: object) -> None:
         raise KeyboardInterrupt

@@ -82,6 +82,25 @@ class LawCode:
     parameters: tuple[tuple[str, str], ...] = field(default=())  # (name, value) for the header
 
 
+# The step's tracking errors q̃ = q_d − q, q̃̇ = q̇_d − q̇ into locals e[N], de[N].
+TRACKING_ERRORS = (
+    "    for (i = 0; i < N; ++i) {",
+    "        e[i] = q_d[i] - q[i];",
+    "        de[i] = dq_d[i] - dq[i];",
+    "    }",
+)
+
+
+def zeroed_init(field: str) -> tuple[str, ...]:
+    """An ``*_init`` body that starts the state vector ``field`` at zero (q0, q̇0 unused)."""
+    return (
+        "    int i;",
+        "    (void)q0;",
+        "    (void)dq0;",
+        f"    for (i = 0; i < N; ++i) s->{field}[i] = 0.0;",
+    )
+
+
 def constant(name: str, value: object) -> str:
     """``static const double NAME[...] = {...};`` of a scalar, vector or matrix (row-major)."""
     array = np.asarray(value, dtype=float)

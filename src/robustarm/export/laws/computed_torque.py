@@ -7,7 +7,14 @@ Step for step :func:`robustarm.control.computed_torque.computed_torque_law` (wit
 from __future__ import annotations
 
 from robustarm.control.computed_torque import ComputedTorque
-from robustarm.export.laws.common import LawCode, Signal, constant, describe
+from robustarm.export.laws.common import (
+    TRACKING_ERRORS,
+    LawCode,
+    Signal,
+    constant,
+    describe,
+    zeroed_init,
+)
 
 
 def computed_torque_code(controller: ComputedTorque) -> LawCode:
@@ -18,20 +25,12 @@ def computed_torque_code(controller: ComputedTorque) -> LawCode:
         constants=(constant("KP", controller.Kp), constant("KD", controller.Kd)),
         state=(f"double y[{n}];  /* the outer-loop input y [rad/s²] (eq. 3.8) */",),
         signals=(Signal("y", n, "y"),),
-        init=(
-            "    int i;",
-            "    (void)q0;",
-            "    (void)dq0;",
-            "    for (i = 0; i < N; ++i) s->y[i] = 0.0;",
-        ),
+        init=zeroed_init("y"),
         step=(
             "    double e[N], de[N];",
             "    int i;",
             "    (void)t;",
-            "    for (i = 0; i < N; ++i) {",
-            "        e[i] = q_d[i] - q[i];",
-            "        de[i] = dq_d[i] - dq[i];",
-            "    }",
+            *TRACKING_ERRORS,
             "    matvec(N, N, KD, de, s->y);         /* y = q̈_d + K_D q̃̇ + K_P q̃ (eq. 3.8) */",
             "    for (i = 0; i < N; ++i) s->y[i] = ddq_d[i] + s->y[i];",
             "    matvec_add(N, N, KP, e, s->y);",

@@ -10,13 +10,12 @@ from robustarm.control.gains import ConstantGain, NonlinearDerivativeGain, Nonli
 from robustarm.control.pd_gravity import PDGravity
 from robustarm.control.pd_plus import PDPlus
 from robustarm.control.pid import PIDGravity
-from robustarm.export.laws.common import LawCode, Signal, constant, describe
-
-_ERRORS = (
-    "    for (i = 0; i < N; ++i) {",
-    "        e[i] = q_d[i] - q[i];",
-    "        de[i] = dq_d[i] - dq[i];",
-    "    }",
+from robustarm.export.laws.common import (
+    TRACKING_ERRORS,
+    LawCode,
+    Signal,
+    constant,
+    describe,
 )
 
 
@@ -36,7 +35,7 @@ def pd_gravity_code(controller: PDGravity) -> LawCode:
             "    (void)t;",
             "    (void)ddq_d;",
             "    (void)dq;",
-            *_ERRORS,
+            *TRACKING_ERRORS,
             "    model_gravity(q, s->g_hat);",
             "    matvec(N, N, KP, e, a);",
             "    matvec(N, N, KD, de, b);",
@@ -71,7 +70,7 @@ def pid_gravity_code(controller: PIDGravity) -> LawCode:
             "    int i;",
             "    (void)ddq_d;",
             "    (void)dq;",
-            *_ERRORS,
+            *TRACKING_ERRORS,
             "    dt = isfinite(s->t_prev) ? t - s->t_prev : 0.0;",
             "    for (i = 0; i < N; ++i) s->integral[i] = s->integral[i] + dt * e[i];",
             "    model_gravity(q, g);",
@@ -148,7 +147,7 @@ def pd_plus_code(controller: PDPlus) -> LawCode:
             "    (void)j;",
             "    (void)i;",
             "    (void)t;",
-            *_ERRORS,
+            *TRACKING_ERRORS,
             "    model_mass(q, B);",
             "    model_coriolis(q, dq, C);",
             "    model_gravity(q, g);",

@@ -13,7 +13,7 @@ import numpy as np
 
 from robustarm.control.sliding_mode import SlidingMode
 from robustarm.control.slotine_li import SlotineLi
-from robustarm.export.laws.common import LawCode, Signal, constant, describe
+from robustarm.export.laws.common import LawCode, Signal, constant, describe, zeroed_init
 
 _REFERENCE = (
     "    for (i = 0; i < N; ++i) {",
@@ -22,12 +22,6 @@ _REFERENCE = (
     "        dq_r[i] = dq_d[i] + LAMBDA[i] * e;",
     "        ddq_r[i] = ddq_d[i] + LAMBDA[i] * de;",
     "    }",
-)
-_INIT_S = (
-    "    int i;",
-    "    (void)q0;",
-    "    (void)dq0;",
-    "    for (i = 0; i < N; ++i) s->s[i] = 0.0;",
 )
 
 
@@ -41,7 +35,7 @@ def sliding_mode_code(controller: SlidingMode) -> LawCode:
         constants=tuple(constant(k.upper(), getattr(controller, k)) for k in names),
         state=(f"double s[{n}];  /* s = q̃̇ + Λ q̃ [rad/s] */",),
         signals=(Signal("s", n, "s"),),
-        init=_INIT_S,
+        init=zeroed_init("s"),
         step=(
             "    double dq_r[N], ddq_r[N], B[N * N], C[N * N], g[N], a[N], b[N], kds[N];",
             "    int i;",

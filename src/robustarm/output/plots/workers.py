@@ -135,20 +135,4 @@ def plots_drawn(
         raise
 
 
-def save_plots(
-    result: Result,
-    folder: Path,
-    *,
-    title: str = "",
-    notes: str = "",
-    Q: Array | None = None,
-    plotter: ProcessPoolExecutor | None = None,
-) -> list[Path]:
-    """Write every available plot of a run as ``<kind>.png`` into ``folder`` (see
-    :func:`plots_drawn`); the paths."""
-    with plots_drawn(result, folder, title=title, notes=notes, Q=Q, plotter=plotter) as paths:
-        pass
-    return paths
-
-
-__all__ = ["available_plots", "plots_drawn", "plotting", "save_plots", "start_plotter"]
+__all__ = ["available_plots", "plots_drawn", "plotting", "start_plotter"]
