@@ -170,3 +170,23 @@ def test_save_and_load_round_trip(tmp_path) -> None:
     np.testing.assert_array_equal(back.signals["rho"], r.signals["rho"])
     with np.load(tmp_path / "series.npz", allow_pickle=False) as data:
         assert {"t", "q", "dq", "q_ref", "e", "tau", "rho", "V", "Vdot"} <= set(data.files)
+
+
+def test_the_divergence_rules_both_loops_apply() -> None:
+    from robustarm.options import (
+        BOUND_EXCEEDED,
+        OK,
+        STATE_NOT_FINITE,
+        TORQUE_NOT_FINITE,
+        state_status,
+        torque_status,
+    )
+
+    assert torque_status(np.array([1e300, -2.0])) == OK
+    assert torque_status(np.array([0.0, np.nan])) == TORQUE_NOT_FINITE
+    assert torque_status(np.array([-np.inf, 0.0])) == TORQUE_NOT_FINITE
+    assert state_status(np.array([0.5, -1.0, 2.0, 0.0]), 2.0) == OK  # the bound itself is in
+    assert state_status(np.array([0.5, -2.5, 0.0, 0.0]), 2.0) == BOUND_EXCEEDED
+    # Not finite wins over the bound, wherever the bad entry is.
+    assert state_status(np.array([9.0, 0.0, 0.0, np.nan]), 2.0) == STATE_NOT_FINITE
+    assert state_status(np.array([np.inf, 0.0]), 2.0) == STATE_NOT_FINITE
