@@ -4,7 +4,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv .venv
-.venv/bin/pip install -q --disable-pip-version-check -e '.[dev,docs]'
+# uv installs the releases pip would choose (the same 141, checked with pip freeze) in a
+# quarter of the time: 25 s against 104 s here, most of CI's install. pip does it where uv
+# cannot be had. --compile-bytecode: pip byte-compiles what it installs, uv only when asked.
+if .venv/bin/pip install -q --disable-pip-version-check uv >/dev/null 2>&1; then
+  .venv/bin/uv pip install -q --python .venv/bin/python --compile-bytecode -e '.[dev,docs]'
+else
+  .venv/bin/pip install -q --disable-pip-version-check -e '.[dev,docs]'
+fi
 # An editable install compiles no bytecode (pip does for a normal one), and with
 # PYTHONDONTWRITEBYTECODE set, as on this machine, every test process would compile robustarm's
 # sources again on import: 0.8 s of each CLI test's and campaign worker's start.
@@ -18,8 +25,12 @@ echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
 # slower: module fixtures built twice, the same loops compiled by both workers). The slowest
 # tests are listed, for whoever sizes CI next.
 echo "== pytest (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile --durations=15
-# The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above).
-echo "== notebooks (at ${SECONDS} s)" && .venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks
-# The documentation site: broken links, missing references and failing figures fail the build.
-echo "== docs (at ${SECONDS} s)" && MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q
+# The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above), and
+# beside them the documentation site, where broken links, missing references and failing
+# figures fail the build. Each is one process: side by side they take the longer one's time.
+echo "== notebooks and docs, side by side (at ${SECONDS} s)"
+.venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks &
+notebooks=$!
+MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q
+wait "$notebooks"
 echo "== done in ${SECONDS} s"

@@ -11,6 +11,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import re
+import socket
 import threading
 import time
 import traceback
@@ -27,7 +28,9 @@ from robustarm.workflows.campaign.worker import Chunk, Row
 
 Task = Callable[[Campaign, Chunk], list[Row]]
 # A Dask scheduler's address: protocol://host:port (host a name, IPv4, or [IPv6]).
-ADDRESS = re.compile(r"(?:tcp|tls|ucx)://(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(?P<port>\d{1,5})")
+ADDRESS = re.compile(
+    r"(?P<protocol>tcp|tls|ucx)://(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(?P<port>\d{1,5})"
+)
 
 # Workers that die before finishing anything are not a chunk's fault: usually a script that
 # starts a campaign without the main guard, which every spawned worker re-runs.
@@ -223,7 +226,22 @@ class DaskExecutor:
         """Connect once and close: a campaign checks its cluster before it creates anything
         (a scheduler that is up answers at once; Dask retries a refused connection until the
         timeout, so the check waits 10 s at most)."""
+        self._refused_at_once()
         self._client(min(self.timeout, CHECK_TIMEOUT)).close()
+
+    def _refused_at_once(self) -> None:
+        """A TCP address where nothing listens is refused by the host at once: say so then,
+        rather than after Dask's retries (anything else is left to Dask's own connection)."""
+        match = ADDRESS.fullmatch(self.address.strip())
+        if match is None or match.group("protocol") == "ucx":
+            return
+        host, port = match.group("host").strip("[]"), int(match.group("port"))
+        try:
+            socket.create_connection((host, port), timeout=min(self.timeout, CHECK_TIMEOUT)).close()
+        except ConnectionRefusedError as exc:
+            raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
+        except OSError:
+            return  # unresolved, unreachable or slow: Dask's connection says what it finds
 
     def run(
         self,
