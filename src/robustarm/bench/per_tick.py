@@ -78,12 +78,17 @@ def bench_controllers(quick: bool) -> list[Row]:
         for name, c in laws.items():
             tick = _per_tick(c, plant, traj, calls)
             # The whole loop (plant integration included) per tick, compiled: the closed forms
-            # and, since the trees are compiled too, the Panda.
+            # and, since the trees are compiled too, the Panda. --quick times the two-link's
+            # only: the others' loops are ones the test suite does not compile, and compiling
+            # them was 25 of the quick bench's 80 s in CI.
             steps = 2000
-            ts = _times(lambda c=c, p=plant, tr=traj: simulate(p, c, tr, t_final=2.0), 3)
-            compiled = f"whole compiled loop {np.median(ts) / (steps + 1) * 1e6:.2f} µs/tick"
-            if simulate(plant, c, traj, t_final=2.0).diverged:
-                compiled += " (the run diverged: not a full run)"
+            if quick and arm_name != "two-link":
+                compiled = "whole compiled loop: not timed with --quick"
+            else:
+                ts = _times(lambda c=c, p=plant, tr=traj: simulate(p, c, tr, t_final=2.0), 3)
+                compiled = f"whole compiled loop {np.median(ts) / (steps + 1) * 1e6:.2f} µs/tick"
+                if simulate(plant, c, traj, t_final=2.0).diverged:
+                    compiled += " (the run diverged: not a full run)"
             rows.append(
                 Row(
                     "7 per tick",
