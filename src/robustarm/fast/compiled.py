@@ -16,8 +16,10 @@ numba's disk cache checks only the file of the function it caches, so each loop 
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import inspect
+import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from types import FunctionType, ModuleType
@@ -203,53 +205,34 @@ FAMILIES: dict[type, Family] = {
 # -- ρ laws and gains --------------------------------------------------------------------------
 
 
-def _rho_fixed(law: Any, rho: float, xi_norm: float, z_norm: float, K_norm: float,
-               Vdot: float, dt: float) -> float:  # fmt: skip
-    return law.p[0]
-
-
-def _rho_bound(law: Any, rho: float, xi_norm: float, z_norm: float, K_norm: float,
-               Vdot: float, dt: float) -> float:  # fmt: skip
+def _rho_update(law: Any, rho: float, xi_norm: float, z_norm: float, K_norm: float,
+                Vdot: float, dt: float) -> float:  # fmt: skip
+    """ρ_k of the law's kind (see :class:`~robustarm.fast.packed.RhoPacked`)."""
     p = law.p
-    return control_rho.bound_rho(p[0], p[1], p[2], p[3], xi_norm, K_norm)
-
-
-def _rho_adaptive(law: Any, rho: float, xi_norm: float, z_norm: float, K_norm: float,
-                  Vdot: float, dt: float) -> float:  # fmt: skip
-    p = law.p
+    if law.kind == packed.FIXED_RHO:
+        return p[0]
+    if law.kind == packed.BOUND_RHO:
+        return control_rho.bound_rho(p[0], p[1], p[2], p[3], xi_norm, K_norm)
     return control_rho.adaptive_rho_step(p[0], p[1], p[2], p[3], p[4], p[5], rho, z_norm, Vdot, dt)
 
 
-def _gain_constant(gain: Any, e: Any, de: Any, out: Any) -> None:
+def _gain_into(gain: Any, e: Any, de: Any, out: Any) -> None:
+    """The gain matrix at (e, ė), of its kind (:class:`~robustarm.fast.packed.GainPacked`)."""
     n = e.shape[0]
+    M, P = gain.M, gain.P
     for i in range(n):
         for j in range(n):
-            out[i, j] = gain.M[i, j]
+            out[i, j] = M[i, j]
+    if gain.kind == packed.PROPORTIONAL_GAIN:
+        for i in range(n):
+            out[i, i] = control_gains.proportional_gain_entry(P[0, i], P[1, i], e[i])
+    elif gain.kind == packed.DERIVATIVE_GAIN:
+        for i in range(n):
+            out[i, i] = control_gains.derivative_gain_entry(P[0, i], P[1, i], P[2, i], e[i], de[i])
 
 
-def _gain_proportional(gain: Any, e: Any, de: Any, out: Any) -> None:
-    _gain_constant(gain, e, de, out)
-    for i in range(e.shape[0]):
-        out[i, i] = control_gains.proportional_gain_entry(gain.P[0, i], gain.P[1, i], e[i])
-
-
-def _gain_derivative(gain: Any, e: Any, de: Any, out: Any) -> None:
-    _gain_constant(gain, e, de, out)
-    P = gain.P
-    for i in range(e.shape[0]):
-        out[i, i] = control_gains.derivative_gain_entry(P[0, i], P[1, i], P[2, i], e[i], de[i])
-
-
-RHO_LAWS: dict[type, Any] = {
-    packed.FixedRhoPacked: jitable(_rho_fixed),
-    packed.BoundRhoPacked: jitable(_rho_bound),
-    packed.AdaptiveRhoPacked: jitable(_rho_adaptive),
-}
-GAINS: dict[type, Any] = {
-    packed.ConstantGainPacked: jitable(_gain_constant),
-    packed.ProportionalGainPacked: jitable(_gain_proportional),
-    packed.DerivativeGainPacked: jitable(_gain_derivative),
-}
+RHO_LAWS: dict[type, Any] = {packed.RhoPacked: jitable(_rho_update)}
+GAINS: dict[type, Any] = {packed.GainPacked: jitable(_gain_into)}
 
 
 # -- the boundaries, chosen by the packed object's class when typed ----------------------------
@@ -360,6 +343,26 @@ def fingerprint(files: Iterable[Path]) -> int:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return int(digest.hexdigest()[:15], 16)
+
+
+def drop_unreadable_index(dispatcher: Any) -> None:
+    """Remove a cached function's disk-cache index if it cannot be read, so that it compiles
+    afresh instead of failing.
+
+    numba unpickles an index before it checks that it is fresh, and the index names the
+    classes of the signatures it holds: one written before a packed class was renamed (an
+    upgrade leaves the old ``__pycache__`` files beside the new sources) raised AttributeError
+    on every run of the loop. Reading it once more costs a small file read per loop and process.
+    """
+    cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    load, path = getattr(cache_file, "_load_index", None), getattr(cache_file, "_index_path", None)
+    if load is None or path is None:  # not cached, or a numba that keeps its index elsewhere
+        return
+    try:
+        load()
+    except Exception:  # an unpickling error of any kind: the index is unusable as it is
+        with contextlib.suppress(OSError):
+            os.remove(path)
 
 
 def fingerprint_of(*roots: Any) -> int:

@@ -26,7 +26,7 @@ from robustarm import metrics, options
 from robustarm.control.computed_torque import computed_torque_law
 from robustarm.control.pd_plus import pd_plus_law
 from robustarm.control.robust import robust_law
-from robustarm.fast import compiled
+from robustarm.fast import compiled, packed
 from robustarm.fast.compiled import FAMILIES, GAINS, OPTIONS, RHO_LAWS, state_derivative
 from robustarm.fast.packing import CT, LAWS, PD_PLUS, ROBUST
 from robustarm.integrators import rk4_combine, rk4_stage
@@ -216,8 +216,9 @@ def _make_run_batch(law: int, model_class: type, plant_class: type, stamp: int) 
     return run_batch
 
 
-# The constants the loops read at compile time come from these files.
-_CONSTANTS = [Path(inspect.getsourcefile(m) or "") for m in (metrics, options)]
+# The constants the loops read at compile time come from these files (packed: the kinds of the
+# ρ laws and gains).
+_CONSTANTS = [Path(inspect.getsourcefile(m) or "") for m in (metrics, options, packed)]
 
 
 def loop_files(law: int, model_class: type, plant_class: type) -> list[Path]:
@@ -241,7 +242,9 @@ def single_loop(law: int, model_class: type, plant_class: type) -> Any:
     if law not in range(len(LAWS)):
         raise ValueError(f"law = {law!r}: expected one of {dict(enumerate(LAWS))}")
     stamp = compiled.fingerprint(loop_files(law, model_class, plant_class))
-    return numba.njit(cache=True, **OPTIONS)(_make_run_one(law, stamp))
+    loop = numba.njit(cache=True, **OPTIONS)(_make_run_one(law, stamp))
+    compiled.drop_unreadable_index(loop)
+    return loop
 
 
 @functools.cache
@@ -260,7 +263,9 @@ def batch_loop(law: int, model_class: type, plant_class: type) -> Any:
         made.__closure__,
     )
     run_batch.__qualname__ = made.__qualname__
-    return numba.njit(cache=True, parallel=True, **OPTIONS)(run_batch)
+    loop = numba.njit(cache=True, parallel=True, **OPTIONS)(run_batch)
+    compiled.drop_unreadable_index(loop)
+    return loop
 
 
 __all__ = ["batch_loop", "loop_files", "single_loop"]

@@ -1,9 +1,13 @@
-"""The packed objects of the compiled loop: a NamedTuple class per model family, ρ law and gain.
+"""The packed objects of the compiled loop: a NamedTuple class per model family, one for the ρ
+laws and one for the gains.
 
-The class *is* the kind. numba types a NamedTuple by its class, so the compiled boundaries
-(:mod:`robustarm.fast.compiled`) choose a family's implementation when they are typed, and a
-loop compiled for a two-link plant contains the two-link arithmetic only — no integer kinds
-dispatched at run time, no other family's code compiled. Nothing here imports numba.
+A model family's class *is* its kind. numba types a NamedTuple by its class, so the compiled
+boundaries (:mod:`robustarm.fast.compiled`) choose a family's implementation when they are
+typed, and a loop compiled for a two-link plant contains the two-link arithmetic only — no
+other family's code compiled. The ρ laws and the gains are a few lines each: they carry their
+kind as a field, branched on at run time, so that one loop serves them all (as classes of their
+own, every ρ law and every pair of gains was a loop to compile: 7 of the two-link arm's in the
+test suite, 5–10 s each, for code that differs by a few lines). Nothing here imports numba.
 """
 
 from __future__ import annotations
@@ -41,53 +45,38 @@ class TreePacked(NamedTuple):
 MODEL_FAMILIES = (TwoLinkPacked, ScaraPacked, TreePacked)
 
 
-class FixedRhoPacked(NamedTuple):
-    """p = [ρ]."""
+# The kinds of RhoPacked and GainPacked.
+FIXED_RHO, BOUND_RHO, ADAPTIVE_RHO = 0, 1, 2
+CONSTANT_GAIN, PROPORTIONAL_GAIN, DERIVATIVE_GAIN = 0, 1, 2
 
+
+class RhoPacked(NamedTuple):
+    """A ρ law: p = [ρ] (FIXED_RHO), [α, Q_M, Φ, B_M] (BOUND_RHO, eq. 3.34), or [K, ρ0, dead
+    zone, V̇ threshold, σ, ρ_max] (ADAPTIVE_RHO)."""
+
+    kind: int
     p: Array
 
 
-class BoundRhoPacked(NamedTuple):
-    """p = [α, Q_M, Φ, B_M] (eq. 3.34)."""
+class GainPacked(NamedTuple):
+    """A gain of PD+: M = K (n, n), P unused (CONSTANT_GAIN); P rows k, c and M the constant
+    off-diagonal part (PROPORTIONAL_GAIN); P rows h, r, s and M zero (DERIVATIVE_GAIN)."""
 
-    p: Array
-
-
-class AdaptiveRhoPacked(NamedTuple):
-    """p = [K, ρ0, dead zone, V̇ threshold, σ, ρ_max]."""
-
-    p: Array
-
-
-class ConstantGainPacked(NamedTuple):
-    """M = K (n, n); P unused (3, n)."""
-
-    M: Array
-    P: Array
-
-
-class ProportionalGainPacked(NamedTuple):
-    """P rows k, c; M the constant off-diagonal part."""
-
-    M: Array
-    P: Array
-
-
-class DerivativeGainPacked(NamedTuple):
-    """P rows h, r, s; M zero."""
-
+    kind: int
     M: Array
     P: Array
 
 
 __all__ = [
+    "ADAPTIVE_RHO",
+    "BOUND_RHO",
+    "CONSTANT_GAIN",
+    "DERIVATIVE_GAIN",
+    "FIXED_RHO",
     "MODEL_FAMILIES",
-    "AdaptiveRhoPacked",
-    "BoundRhoPacked",
-    "ConstantGainPacked",
-    "DerivativeGainPacked",
-    "FixedRhoPacked",
-    "ProportionalGainPacked",
+    "PROPORTIONAL_GAIN",
+    "GainPacked",
+    "RhoPacked",
     "ScaraPacked",
     "TreePacked",
     "TwoLinkPacked",

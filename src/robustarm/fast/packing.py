@@ -22,12 +22,14 @@ import numpy as np
 
 from robustarm.control.base import Controller
 from robustarm.fast.packed import (
-    AdaptiveRhoPacked,
-    BoundRhoPacked,
-    ConstantGainPacked,
-    DerivativeGainPacked,
-    FixedRhoPacked,
-    ProportionalGainPacked,
+    ADAPTIVE_RHO,
+    BOUND_RHO,
+    CONSTANT_GAIN,
+    DERIVATIVE_GAIN,
+    FIXED_RHO,
+    PROPORTIONAL_GAIN,
+    GainPacked,
+    RhoPacked,
     ScaraPacked,
     TreePacked,
     TwoLinkPacked,
@@ -141,15 +143,17 @@ def _pack_rho(law: Any) -> Any:
     from robustarm.control.rho import AdaptiveRho, BoundRho, FixedRho
 
     if type(law) is FixedRho:
-        return FixedRhoPacked(np.array([law.rho], dtype=float))
+        return RhoPacked(FIXED_RHO, np.array([law.rho], dtype=float))
     if type(law) is BoundRho:
-        return BoundRhoPacked(np.array([law.alpha, law.Q_M, law.Phi, law.B_M], dtype=float))
+        p = np.array([law.alpha, law.Q_M, law.Phi, law.B_M], dtype=float)
+        return RhoPacked(BOUND_RHO, p)
     if type(law) is AdaptiveRho:
-        return AdaptiveRhoPacked(
+        return RhoPacked(
+            ADAPTIVE_RHO,
             np.array(
                 [law.rate, law.rho0, law.dead_zone, law.vdot_threshold, law.leakage, law.rho_max],
                 dtype=float,
-            )
+            ),
         )
     return f"no compiled form of the rho law {type(law).__name__}"
 
@@ -163,13 +167,14 @@ def _pack_gain(gain: Any, n: int) -> Any:
 
     P = np.zeros((3, n))
     if type(gain) is ConstantGain:
-        return ConstantGainPacked(np.ascontiguousarray(gain.K, dtype=float), P)
+        return GainPacked(CONSTANT_GAIN, np.ascontiguousarray(gain.K, dtype=float), P)
     if type(gain) is NonlinearProportionalGain:
         P[0], P[1] = gain.k, gain.c
-        return ProportionalGainPacked(np.ascontiguousarray(gain.off_diagonal, dtype=float), P)
+        M = np.ascontiguousarray(gain.off_diagonal, dtype=float)
+        return GainPacked(PROPORTIONAL_GAIN, M, P)
     if type(gain) is NonlinearDerivativeGain:
         P[0], P[1], P[2] = gain.h, gain.r, gain.s
-        return DerivativeGainPacked(np.zeros((n, n)), P)
+        return GainPacked(DERIVATIVE_GAIN, np.zeros((n, n)), P)
     return f"no compiled form of the gain {type(gain).__name__}"
 
 
@@ -199,8 +204,8 @@ def pack_controller(controller: Controller) -> PackedController | str:
         return f"the controller's model: {model}"
     n = model_of.n
     # What a law does not read: typed like the real ones, so each loop compiles one way.
-    none_gain = ConstantGainPacked(np.zeros((n, n)), np.zeros((3, n)))
-    none_rho = FixedRhoPacked(np.zeros(1))
+    none_gain = GainPacked(CONSTANT_GAIN, np.zeros((n, n)), np.zeros((3, n)))
+    none_rho = RhoPacked(FIXED_RHO, np.zeros(1))
     zeros = np.zeros((n, n))
     params = np.zeros(7)
     signals = logged_layout(controller, n)
