@@ -60,8 +60,8 @@ CALL = """
 import sys
 sys.path.insert(0, {folder!r})
 from tiny_loop import plus_one
-from robustarm.fast.compiled import drop_unreadable_index
-drop_unreadable_index(plus_one)
+from robustarm.fast.compiled import guard_disk_cache
+guard_disk_cache(plus_one)
 print(plus_one(41))
 """
 
@@ -87,3 +87,90 @@ def test_an_index_naming_a_class_that_is_gone_is_dropped_and_the_loop_compiles(t
         assert pickle.load(f) == numba.__version__
         _stamp, overloads = pickle.loads(f.read())
     assert len(overloads) == 1
+
+
+FACTORY = """
+import numba
+
+
+def make(k):
+    def add(x):
+        return x + k
+
+    return numba.njit(cache=True)(add)
+"""
+
+WRITER = """
+import sys
+import time
+
+sys.path.insert(0, {folder!r})
+import numba
+from numba.core import caching
+
+from robustarm.fast.compiled import guard_disk_cache
+
+k, load_sleep, data_sleep, start_at = {k}, {load_sleep}, {data_sleep}, {start_at}
+numba.njit(lambda x: x + 1)(1)  # numba's own start-up, before the race
+load, save_data = caching.IndexDataCacheFile._load_index, caching.IndexDataCacheFile._save_data
+
+
+def slow_load(self):  # the index is read, then the other writer reads the same one
+    index = load(self)
+    time.sleep(load_sleep)
+    return index
+
+
+def slow_save_data(self, name, data):
+    time.sleep(data_sleep)
+    save_data(self, name, data)
+
+
+caching.IndexDataCacheFile._load_index = slow_load
+caching.IndexDataCacheFile._save_data = slow_save_data
+from factory import make
+
+f = make(k)
+guard_disk_cache(f)
+time.sleep(max(0.0, start_at - time.time()))
+print(f(0))
+"""
+
+READER = """
+import sys
+
+sys.path.insert(0, {folder!r})
+from factory import make
+
+print(make(1)(0), make(2)(0))
+"""
+
+
+@pytest.mark.slow
+def test_two_processes_saving_two_loops_at_once_each_find_their_own_code(tmp_path) -> None:
+    """Two loops of one factory share numba's index; two processes saving them at once each
+    read the same index and took the same data file. Timed so that, unguarded, the index ends
+    up naming process 2's loop while the data file holds process 1's (a reader then got 1 for
+    make(2)(0)); with the lock the second save reads the first one's index."""
+    import time
+
+    (tmp_path / "factory.py").write_text(FACTORY, encoding="utf-8")
+    start_at = time.time() + 3.0  # both processes started and warm by then
+
+    def writer(k: int, load_sleep: float, data_sleep: float) -> subprocess.Popen[str]:
+        code = WRITER.format(
+            folder=str(tmp_path), k=k, load_sleep=load_sleep, data_sleep=data_sleep,
+            start_at=start_at,
+        )  # fmt: skip
+        return subprocess.Popen(
+            [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
+
+    # Index read at +1.0 s and +1.5 s, written at +2.0 and +3.0; data written at +4.5 and +3.0.
+    writers = [writer(1, 1.0, 2.5), writer(2, 1.5, 0.0)]
+    outputs = [w.communicate(timeout=120) for w in writers]
+    assert [w.returncode for w in writers] == [0, 0], [err[-2000:] for _, err in outputs]
+    assert [out.strip() for out, _ in outputs] == ["1", "2"]
+    read = [sys.executable, "-c", READER.format(folder=str(tmp_path))]
+    done = subprocess.run(read, capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["1", "2"]

@@ -17,6 +17,7 @@ numba's disk cache checks only the file of the function it caches, so each loop 
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import hashlib
 import inspect
 import os
@@ -345,24 +346,45 @@ def fingerprint(files: Iterable[Path]) -> int:
     return int(digest.hexdigest()[:15], 16)
 
 
-def drop_unreadable_index(dispatcher: Any) -> None:
-    """Remove a cached function's disk-cache index if it cannot be read, so that it compiles
-    afresh instead of failing.
+def guard_disk_cache(dispatcher: Any) -> None:
+    """Make a cached function's disk cache safe for several processes and for upgrades.
 
-    numba unpickles an index before it checks that it is fresh, and the index names the
-    classes of the signatures it holds: one written before a packed class was renamed (an
-    upgrade leaves the old ``__pycache__`` files beside the new sources) raised AttributeError
-    on every run of the loop. Reading it once more costs a small file read per loop and process.
+    numba keeps one index per function (its loops, built per key by one factory, share one) and
+    names a new entry's data file after the entries it finds in the index. Two processes
+    compiling two loops at once both read the index, both take the next number, and each writes
+    its index and its data: the index of one could end up naming the data of the other, and a
+    later run load another loop's machine code (wrong numbers, or an abort — seen with three
+    pytest workers). Saving is therefore serialised across processes by a lock file beside the
+    index, so each writer reads the index the previous one left.
+
+    numba also unpickles an index before it checks that it is fresh, and the index names the
+    classes of its signatures: one written before a packed class was renamed (an upgrade leaves
+    the old ``__pycache__`` beside the new sources) raised AttributeError on every run. Such an
+    index is removed, and the loop compiles afresh.
     """
-    cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
-    load, path = getattr(cache_file, "_load_index", None), getattr(cache_file, "_index_path", None)
-    if load is None or path is None:  # not cached, or a numba that keeps its index elsewhere
+    cache_file: Any = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    load = getattr(cache_file, "_load_index", None)
+    path = getattr(cache_file, "_index_path", None)
+    save = getattr(cache_file, "save", None)
+    if load is None or path is None or save is None:  # not cached, or a numba laid out otherwise
         return
     try:
         load()
     except Exception:  # an unpickling error of any kind: the index is unusable as it is
         with contextlib.suppress(OSError):
             os.remove(path)
+
+    def locked_save(key: Any, data: Any) -> None:
+        try:
+            lock = open(f"{path}.lock", "a")  # noqa: SIM115 (held until the save is done)
+        except OSError:  # an unwritable cache folder: numba's own save reports what it can
+            save(key, data)
+            return
+        with lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file is closed
+            save(key, data)
+
+    cache_file.save = locked_save
 
 
 def fingerprint_of(*roots: Any) -> int:

@@ -243,7 +243,7 @@ def single_loop(law: int, model_class: type, plant_class: type) -> Any:
         raise ValueError(f"law = {law!r}: expected one of {dict(enumerate(LAWS))}")
     stamp = compiled.fingerprint(loop_files(law, model_class, plant_class))
     loop = numba.njit(cache=True, **OPTIONS)(_make_run_one(law, stamp))
-    compiled.drop_unreadable_index(loop)
+    compiled.guard_disk_cache(loop)
     return loop
 
 
@@ -264,7 +264,7 @@ def batch_loop(law: int, model_class: type, plant_class: type) -> Any:
     )
     run_batch.__qualname__ = made.__qualname__
     loop = numba.njit(cache=True, parallel=True, **OPTIONS)(run_batch)
-    compiled.drop_unreadable_index(loop)
+    compiled.guard_disk_cache(loop)
     return loop
 
 
