@@ -174,3 +174,17 @@ def test_two_processes_saving_two_loops_at_once_each_find_their_own_code(tmp_pat
     read = [sys.executable, "-c", READER.format(folder=str(tmp_path))]
     done = subprocess.run(read, capture_output=True, text=True, check=True)
     assert done.stdout.split() == ["1", "2"]
+
+
+def test_each_loop_has_a_name_of_its_own() -> None:
+    """numba names compiled code by qualified name, a per-process counter and the argument
+    types, not by the closure's contents; the loops of one factory that take the same argument
+    types (the batch loops take arrays only) need names of their own (``named_for``)."""
+    from robustarm.fast import loops
+    from robustarm.fast.packed import MODEL_FAMILIES
+    from robustarm.fast.packing import LAWS
+
+    keys = [(law, m, p) for law in range(len(LAWS)) for m in MODEL_FAMILIES for p in MODEL_FAMILIES]
+    for make in (loops.single_loop, loops.batch_loop):
+        names = {make(*key).py_func.__qualname__ for key in keys}
+        assert len(names) == len(keys)

@@ -346,6 +346,22 @@ def fingerprint(files: Iterable[Path]) -> int:
     return int(digest.hexdigest()[:15], 16)
 
 
+def named_for(f: FunctionType, *key: Any) -> FunctionType:
+    """``f``, renamed for ``key`` (classes by name): one name per loop that a factory builds.
+
+    numba names compiled code by the function's qualified name, a counter of the process that
+    compiled it and the argument types — not by the closure's contents — and a loop carries the
+    functions it calls as weak symbols. Two loops of one factory compiled in two processes (two
+    campaign workers, two pytest workers) could so carry one name for two codes: a process that
+    loaded both ran the first one's single loop inside the second's batch loop (wrong numbers,
+    or an abort, seen with the computed-torque and robust batch loops of the two-link arm).
+    """
+    suffix = "_".join(k.__name__ if isinstance(k, type) else str(k) for k in key)
+    f.__name__ = f"{f.__name__}_{suffix}"
+    f.__qualname__ = f"{f.__qualname__}_{suffix}"
+    return f
+
+
 def guard_disk_cache(dispatcher: Any) -> None:
     """Make a cached function's disk cache safe for several processes and for upgrades.
 

@@ -242,7 +242,8 @@ def single_loop(law: int, model_class: type, plant_class: type) -> Any:
     if law not in range(len(LAWS)):
         raise ValueError(f"law = {law!r}: expected one of {dict(enumerate(LAWS))}")
     stamp = compiled.fingerprint(loop_files(law, model_class, plant_class))
-    loop = numba.njit(cache=True, **OPTIONS)(_make_run_one(law, stamp))
+    run_one = compiled.named_for(_make_run_one(law, stamp), LAWS[law], model_class, plant_class)
+    loop = numba.njit(cache=True, **OPTIONS)(run_one)
     compiled.guard_disk_cache(loop)
     return loop
 
@@ -263,6 +264,7 @@ def batch_loop(law: int, model_class: type, plant_class: type) -> Any:
         made.__closure__,
     )
     run_batch.__qualname__ = made.__qualname__
+    compiled.named_for(run_batch, LAWS[law], model_class, plant_class)
     loop = numba.njit(cache=True, parallel=True, **OPTIONS)(run_batch)
     compiled.guard_disk_cache(loop)
     return loop
