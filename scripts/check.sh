@@ -31,6 +31,8 @@ echo "== pytest (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile -
 echo "== notebooks and docs, side by side (at ${SECONDS} s)"
 .venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks &
 notebooks=$!
+trap 'kill "$notebooks" 2>/dev/null || true' EXIT  # a failing site build stops the notebooks too
 MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q
 wait "$notebooks"
+trap - EXIT
 echo "== done in ${SECONDS} s"

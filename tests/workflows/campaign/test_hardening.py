@@ -133,3 +133,17 @@ def test_a_campaign_too_large_for_memory_is_refused_when_read(tmp_path, monkeypa
     path.write_text(CAMPAIGN, encoding="utf-8")
     with pytest.raises(ConfigError, match=r"over the limit of 1 KiB \(ROBUSTARM_MEMORY_LIMIT"):
         load_campaign(path)
+
+
+def test_the_connection_check_answers_a_refused_address_itself() -> None:
+    """Nothing listens on a port just closed: the check says so from its own TCP connect,
+    without Dask's client (which retries a refused connection until its timeout); a port where
+    something listens is left to Dask."""
+    import socket
+
+    listener = socket.create_server(("127.0.0.1", 0))
+    port = listener.getsockname()[1]
+    DaskExecutor(f"tcp://127.0.0.1:{port}")._refused_at_once()  # listening: no error here
+    listener.close()
+    with pytest.raises(ConfigError, match=rf"--cluster tcp://127.0.0.1:{port}: cannot connect"):
+        DaskExecutor(f"tcp://127.0.0.1:{port}")._refused_at_once()

@@ -220,7 +220,10 @@ class DaskExecutor:
         try:
             return Client(self.address, timeout=f"{timeout or self.timeout}s")
         except (OSError, TimeoutError, ValueError) as exc:
-            raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
+            raise self._cannot_connect(exc) from None
+
+    def _cannot_connect(self, exc: Exception) -> ConfigError:
+        return ConfigError(f"--cluster {self.address}: cannot connect ({exc})")
 
     def check(self) -> None:
         """Connect once and close: a campaign checks its cluster before it creates anything
@@ -239,7 +242,7 @@ class DaskExecutor:
         try:
             socket.create_connection((host, port), timeout=min(self.timeout, CHECK_TIMEOUT)).close()
         except ConnectionRefusedError as exc:
-            raise ConfigError(f"--cluster {self.address}: cannot connect ({exc})") from None
+            raise self._cannot_connect(exc) from None
         except OSError:
             return  # unresolved, unreachable or slow: Dask's connection says what it finds
 
