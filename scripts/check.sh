@@ -4,19 +4,27 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv .venv
-# uv installs the releases pip would choose (the same 141, checked with pip freeze) in a
-# quarter of the time: 25 s against 104 s here, most of CI's install. pip does it where uv
-# cannot be had. --compile-bytecode: pip byte-compiles what it installs, uv only when asked.
-if .venv/bin/pip install -q --disable-pip-version-check uv >/dev/null 2>&1; then
-  .venv/bin/uv pip install -q --python .venv/bin/python --compile-bytecode -e '.[dev,docs]'
+# The tools and libraries come from the committed lock (requirements/check.txt: every release
+# pinned, with its hashes), not from the newest releases pyproject.toml's ranges admit: a release
+# that breaks the check is met by `bash scripts/upgrade.sh`, on purpose, not by whoever clones
+# next. uv installs it (25 s against pip's 104 s here); pip does it where uv cannot be had.
+# --compile-bytecode: pip byte-compiles what it installs, uv only when asked.
+if .venv/bin/pip install -q --disable-pip-version-check --require-hashes -r requirements/uv.txt \
+  >/dev/null 2>&1; then
+  .venv/bin/uv pip sync -q --python .venv/bin/python --require-hashes --compile-bytecode \
+    requirements/check.txt
+  .venv/bin/uv pip install -q --python .venv/bin/python --no-deps -e .
 else
-  .venv/bin/pip install -q --disable-pip-version-check -e '.[dev,docs]'
+  .venv/bin/pip install -q --disable-pip-version-check --require-hashes -r requirements/check.txt
+  .venv/bin/pip install -q --disable-pip-version-check --no-deps -e .
 fi
+# What was installed is the lock, nothing more or less (pip freeze against it).
+.venv/bin/python scripts/lock_check.py requirements/check.txt
 # An editable install compiles no bytecode (pip does for a normal one), and with
 # PYTHONDONTWRITEBYTECODE set, as on this machine, every test process would compile robustarm's
 # sources again on import: 0.8 s of each CLI test's and campaign worker's start.
 .venv/bin/python -m compileall -q src >/dev/null
-LINTED="src tests examples benchmarks scripts/docsite"
+LINTED="src tests examples benchmarks scripts"
 echo "== ruff (at ${SECONDS} s)" && .venv/bin/ruff check $LINTED && .venv/bin/ruff format --check $LINTED
 echo "== mypy (at ${SECONDS} s)" && .venv/bin/mypy
 echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.kernels import kernel
-from robustarm.types import Array
+from robustarm.types import Array, Mask
 
 METRIC_NAMES = (
     "rms_error",
@@ -25,7 +25,7 @@ METRIC_NAMES = (
 SETTLING_TOLERANCE = 0.01  # rad: the error band for "converged"
 
 
-def late_window(t: Array, fraction: float = 0.5) -> Array:
+def late_window(t: Array, fraction: float = 0.5) -> Mask:
     """Boolean mask of the samples in the last ``fraction`` of the run : (T,)."""
     return t >= t[0] + (1 - fraction) * (t[-1] - t[0])
 

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.metrics import late_window, to_json, tracking_metrics
-from robustarm.types import Array
+from robustarm.types import Array, Mask
 
 SERIES_NAMES = ("t", "q", "dq", "q_ref", "dq_ref", "ddq_ref", "e", "de", "tau")
 
@@ -93,7 +93,7 @@ class Result:
             display.error_plot(self.t, self.e, title="position error", units=self.joint_units),
         )
 
-    def late_mask(self, fraction: float = 0.5) -> Array:
+    def late_mask(self, fraction: float = 0.5) -> Mask:
         return late_window(self.t, fraction)
 
     def series(self) -> dict[str, Array]:

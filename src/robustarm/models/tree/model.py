@@ -28,7 +28,7 @@ from robustarm.models.bodies import Placement, RigidBody, point_mass
 from robustarm.models.friction import Friction
 from robustarm.models.tree.convert import se3, spatial_inertia
 from robustarm.models.tree.errors import RobotDescriptionError
-from robustarm.types import Array
+from robustarm.types import Array, Index
 
 
 def _joint_unit(joint: Any) -> str:
@@ -65,7 +65,7 @@ class PinocchioModel:
     joint_friction: Friction = field(default_factory=Friction)
     tip_frame: str = ""
     _data: Any = field(init=False, repr=False)
-    _lower: tuple[Array, Array] = field(init=False, repr=False)
+    _lower: tuple[Index, Index] = field(init=False, repr=False)
     _frictionless: bool = field(init=False, repr=False)
 
     def __post_init__(self) -> None:

@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from robustarm.result import Result
-from robustarm.types import Array
+from robustarm.types import Array, Index
 
 # The trailing tip path is decimated to about this many vertices: a longer line looks the same
 # and only makes every frame's redraw slower.
@@ -58,7 +58,7 @@ def stick_points(kinematics: Kinematics, q: Array) -> Array:
     return np.concatenate(parts, axis=-2)
 
 
-def frame_indices(t: Array, *, fps: float, speedup: float) -> Array:
+def frame_indices(t: Array, *, fps: float, speedup: float) -> Index:
     """The sample shown in each frame : (F,) indices into ``t``.
 
     Frame k shows the run at t_0 + k·speedup/fps (the sample nearest that time), so a GIF
@@ -67,7 +67,7 @@ def frame_indices(t: Array, *, fps: float, speedup: float) -> Array:
     """
     t = np.asarray(t, dtype=float)
     if t.size < 2:
-        return np.zeros(t.size, dtype=int)
+        return np.zeros(t.size, dtype=np.intp)
     step = speedup / fps
     # The small slack keeps a frame exactly at the end despite rounding in t.
     count = int(np.floor((t[-1] - t[0]) / step + 1e-9)) + 1

@@ -240,8 +240,9 @@ def parse_campaign(table: dict[str, Any], *, folder: Path, default_name: str) ->
         variants = tuple(
             _variant(name, t, f"grid.variants.{name}") for name, t in raw_variants.items()
         )
+    shared: dict[str, Any] = {**settings.settings(), "name": settings.name or default_name}
     return CampaignFile(
-        **(settings.settings() | {"name": settings.name or default_name}),
+        **shared,
         folder=folder,
         base=settings.base,
         distributions=settings.distributions,

@@ -24,7 +24,7 @@ from scipy.stats import chi2
 
 from robustarm.analysis import bound_rho
 from robustarm.models.regressors import model_regressor
-from robustarm.types import Array
+from robustarm.types import Array, Index
 from robustarm.workflows.identify.blas import one_blas_thread
 from robustarm.workflows.identify.clean import stack
 from robustarm.workflows.identify.pipeline import Identification
@@ -73,8 +73,8 @@ class Uncertainty:
         return lines
 
 
-def _pick(count: int, size: int) -> Array:
-    return np.unique(np.linspace(0, size - 1, min(count, size)).round().astype(int))
+def _pick(count: int, size: int) -> Index:
+    return np.unique(np.linspace(0, size - 1, min(count, size)).round().astype(np.intp))
 
 
 @one_blas_thread()
