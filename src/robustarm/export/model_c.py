@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from robustarm.export.escape import is_identifier
 from robustarm.export.symbolic import c_assignments
 
 
@@ -48,7 +49,9 @@ class ModelCode:
         constants = [
             f"static const double P_{name} = {c_number(v)};"
             for name, v in self.parameters
-            if re.search(rf"\bP_{re.escape(name)}\b", body)
+            # only names that are identifiers can be read by the code (a tree's "link.mass" is
+            # a header line, never a constant)
+            if is_identifier(name) and re.search(rf"\bP_{re.escape(name)}\b", body)
         ]
         return "\n".join(constants) + "\n\n" + body
 

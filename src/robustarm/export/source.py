@@ -18,6 +18,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from robustarm.export.escape import comment_text, identifier, string_literal
 from robustarm.export.laws import HELPERS, LawCode
 from robustarm.export.model_c import ModelCode
 
@@ -51,9 +52,8 @@ class Library:
 
 
 def c_prefix(name: str) -> str:
-    """The experiment's name as a C identifier (letters, digits, underscores)."""
-    prefix = re.sub(r"\W", "_", name, flags=re.ASCII)
-    return prefix if re.match(r"[A-Za-z_]", prefix) else f"c_{prefix}"
+    """The experiment's name as the library's C prefix (:func:`.escape.identifier`)."""
+    return identifier(name)
 
 
 def _used(constants: tuple[str, ...], code: str) -> list[str]:
@@ -67,7 +67,8 @@ def _used(constants: tuple[str, ...], code: str) -> list[str]:
 
 
 def _comment(lines: list[str]) -> str:
-    body = "\n".join(f" * {line}".rstrip() for line in lines)
+    """A block comment of ``lines``, each through comment_text: the one way text reaches it."""
+    body = "\n".join(f" * {comment_text(line)}".rstrip() for line in lines)
     return f"/*\n{body}\n */"
 
 
@@ -96,7 +97,9 @@ def _provenance(prefix: str, law: LawCode, model: ModelCode, origin: Provenance)
 
 
 def library(prefix: str, law: LawCode, model: ModelCode, origin: Provenance) -> Library:
-    """The header and source of one controller."""
+    """The header and source of one controller; ``prefix`` a C identifier (:func:`c_prefix`)."""
+    if identifier(prefix) != prefix:
+        raise ValueError(f"prefix {prefix!r} is not a C identifier: pass it through c_prefix")
     n = model.n
     upper = prefix.upper()
     log_size = sum(s.size for s in law.signals)
@@ -205,7 +208,7 @@ int {prefix}_log(const {prefix}_state *s, double out[{upper}_LOG_SIZE])
 
 const char *{prefix}_log_names(void)
 {{
-    return "{names}";
+    return {string_literal(names)};
 }}
 
 unsigned long {prefix}_state_size(void)
