@@ -24,6 +24,34 @@ METRIC_NAMES = (
 
 SETTLING_TOLERANCE = 0.01  # rad: the error band for "converged"
 
+PER_JOINT = {  # metric: "error" (the joint's unit) or "torque" (N·m, or N for a prismatic joint)
+    "rms_error": "error",
+    "max_error": "error",
+    "late_rms_error": "error",
+    "late_max_error": "error",
+    "final_error": "error",
+    "max_torque": "torque",
+    "torque_total_variation": "torque",
+}
+SCALAR_UNITS = {
+    "settling_time": "s",
+    "t_final": "s",
+    "control_effort": "(N·m)²·s, or N²·s for prismatic joints",
+    "rho_final": "rad/s²",  # ρ bounds ‖w‖, an acceleration (joint units/s²)
+}
+
+
+def metric_unit(name: str, joint_units: tuple[str, ...] | list[str]) -> str:
+    """The SI unit of metric ``name`` for joints in ``joint_units`` ("rad" or "m" each): one
+    unit where every joint shares it, else one per joint ("rad, rad, m, rad"); "" if unitless."""
+    kind = PER_JOINT.get(name)
+    if kind is None:
+        return SCALAR_UNITS.get(name, "")
+    units = list(joint_units) or ["rad"]
+    if kind == "torque":
+        units = ["N" if u == "m" else "N·m" for u in units]
+    return units[0] if len(set(units)) == 1 else ", ".join(units)
+
 
 def late_window(t: Array, fraction: float = 0.5) -> Mask:
     """Boolean mask of the samples in the last ``fraction`` of the run : (T,)."""

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import os
 import sys
 import warnings
 from collections.abc import Sequence
@@ -34,6 +35,7 @@ from robustarm.cli import bench, campaign, experiment, export, identify, study, 
 from robustarm.config import ConfigError
 
 EXIT_BAD_INPUT = 2
+EXIT_BROKEN_PIPE = 141  # what a shell reports for a program that SIGPIPE ended (128 + 13)
 MESSAGE_LIMIT = 1000  # characters of an error message printed
 REGISTRATIONS = (
     experiment.register,
@@ -82,8 +84,18 @@ def command() -> None:
 
     The objects the command made are frozen out of the interpreter's last garbage collections
     first: at exit they would be walked for nothing, numba's type registry alone ~0.3 s here.
+
+    A reader of stdout that goes away (``robustarm run … | head -3``) ends the command quietly
+    with status 141, as SIGPIPE ends other tools: what was written by then stays written (run
+    folders are complete before the first line is printed). stdout is then pointed at
+    os.devnull so that the interpreter's last flush cannot raise the same error again.
     """
-    status = main()
+    try:
+        status = main()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        status = EXIT_BROKEN_PIPE
     gc.freeze()
     sys.exit(status)
 

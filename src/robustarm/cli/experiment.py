@@ -93,12 +93,20 @@ def cmd_run(args: argparse.Namespace) -> int:
         except KeyboardInterrupt:
             print(f"robustarm run: interrupted; nothing was written to {args.out}", file=sys.stderr)
             return EXIT_INTERRUPTED
+    from robustarm.metrics import metric_unit
+
     metrics = result.metrics()
-    print(f"wrote {args.out}")
-    for key in ("late_rms_error", "late_max_error", "max_torque", "torque_total_variation"):
-        print(f"  {key:24s} {np.array2string(np.asarray(metrics[key]), precision=4)}")
+    rows = [
+        (f"{key} [{metric_unit(key, result.joint_units)}]",
+         np.array2string(np.asarray(metrics[key]), precision=4))
+        for key in ("late_rms_error", "late_max_error", "max_torque", "torque_total_variation")
+    ]  # fmt: skip
     if "rho_final" in metrics:
-        print(f"  {'rho_final':24s} {metrics['rho_final']:.4g}")
+        rows.append((f"rho_final [{metric_unit('rho_final', ())}]", f"{metrics['rho_final']:.4g}"))
+    width = max(len(label) for label, _ in rows)
+    print(f"wrote {args.out}")
+    for label, value in rows:
+        print(f"  {label:{width}s}  {value}")
     if result.diverged:
         print(f"  {result.message}")
     return 0

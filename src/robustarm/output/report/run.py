@@ -21,7 +21,7 @@ from robustarm.config import ConfigError, ExperimentConfig, load_experiment, to_
 from robustarm.config.builders import Experiment, build
 from robustarm.config.builders.conditions import describe_conditions
 from robustarm.control import ComputedTorque, RobustInverseDynamics, error_system, lyapunov_matrix
-from robustarm.metrics import SETTLING_TOLERANCE
+from robustarm.metrics import PER_JOINT, SETTLING_TOLERANCE, metric_unit
 from robustarm.output.plots.run import PLOTS
 from robustarm.output.report.html import (
     IMAGE_SUFFIXES,
@@ -38,21 +38,6 @@ from robustarm.result import read_npz
 
 RUN_FILES = ("config.toml", "series.npz", "metrics.json")
 ANIMATION_SUFFIXES = (".gif", ".mp4")
-PER_JOINT = {  # metric: "error" (joint units) or "torque" (N·m or N)
-    "rms_error": "error",
-    "max_error": "error",
-    "late_rms_error": "error",
-    "late_max_error": "error",
-    "final_error": "error",
-    "max_torque": "torque",
-    "torque_total_variation": "torque",
-}
-SCALAR_UNITS = {
-    "settling_time": "s",
-    "t_final": "s",
-    "control_effort": "(N·m)²·s, or N²·s for prismatic joints",
-    "rho_final": "rad/s² (joint units/s²)",
-}
 # Units of closed-form parameters by name, longest prefix first (TwoLinkParams, ScaraParams).
 PARAMETER_UNITS = (("k_r", "–"), ("I", "kg·m²"), ("m", "kg"), ("a", "m"), ("l", "m"), ("z", "m"))
 
@@ -192,15 +177,12 @@ def _metrics(metrics: dict[str, Any], model: Any) -> Markup:
     n = max((len(v) for v in metrics.values() if isinstance(v, list)), default=0)
     names = list(getattr(model, "joint_names", None) or [f"joint {i + 1}" for i in range(n)])
     units = list(getattr(model, "joint_units", None) or ["rad"] * n)
-    torque = ["N" if u == "m" else "N·m" for u in units]
     per_joint, scalars = [], []
     for key, value in metrics.items():
         if isinstance(value, list) and key in PER_JOINT:
-            joint_units = units if PER_JOINT[key] == "error" else torque
-            unit = joint_units[0] if len(set(joint_units)) == 1 else ", ".join(joint_units)
-            per_joint.append((key, unit, *[_fmt(v) for v in value]))
+            per_joint.append((key, metric_unit(key, units), *[_fmt(v) for v in value]))
         else:
-            scalars.append((key, SCALAR_UNITS.get(key, ""), _fmt(value)))
+            scalars.append((key, metric_unit(key, units), _fmt(value)))
     note = paragraph(
         "late = the last half of the run; TV(u) = Σ|u_{k+1} − u_k| (torque_total_variation), "
         f"a chattering index; settling time: from when max_i |q̃_i| stays within "
