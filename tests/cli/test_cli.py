@@ -48,6 +48,7 @@ def test_run_writes_the_run_folder(tmp_path) -> None:
         "config.toml",
         "series.npz",
         "metrics.json",
+        "tracking.png",
         "error.png",
         "torque.png",
         "rho.png",

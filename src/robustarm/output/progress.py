@@ -1,20 +1,66 @@
-"""Progress bars on long work (tqdm), shown on terminals only."""
+"""Progress on long work (tqdm), on stderr: a live bar on a terminal; elsewhere (a log file, CI, a
+pipe) a plain line every :data:`LOG_INTERVAL` seconds once the work has taken that long, and a
+last line when it ends, so a log shows that a long command is alive and how far it got."""
 
 from __future__ import annotations
 
 import contextlib
+import sys
 from collections.abc import Callable, Iterator
+from typing import Any, TextIO
 
 from tqdm import tqdm
+
+LOG_INTERVAL = 10.0  # s: between progress lines where stderr is not a terminal
+
+
+class _Lines:
+    """tqdm's redraws ('\\r' + the bar) as whole lines, for a stream that is not a terminal."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.last = ""
+
+    def write(self, text: str) -> None:
+        line = text.replace("\r", "").strip()
+        if line and line != self.last:
+            self.stream.write(line + "\n")
+            self.last = line
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+
+def bar(*, total: int, desc: str, unit: str, enabled: bool = True, **options: Any) -> tqdm:
+    """A tqdm bar over ``total`` items on stderr (see the module's text); none if not enabled.
+
+    options : further tqdm arguments (initial, smoothing, ...)."""
+    stream = sys.stderr
+    if not enabled:
+        return tqdm(total=total, desc=desc, unit=unit, disable=True, **options)
+    if stream.isatty():
+        return tqdm(total=total, desc=desc, unit=unit, file=stream, leave=False, **options)
+    return tqdm(
+        total=total,
+        desc=desc,
+        unit=unit,
+        file=_Lines(stream),
+        delay=LOG_INTERVAL,
+        mininterval=LOG_INTERVAL,
+        ascii=True,
+        ncols=100,
+        leave=True,
+        **options,
+    )
 
 
 @contextlib.contextmanager
 def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
-    """A tqdm bar over simulated samples (shown on terminals only), as a progress callback."""
-    with tqdm(desc=label, unit="sample", unit_scale=True, disable=None, leave=False) as bar:
+    """A :func:`bar` over simulated samples, as a progress callback ``(done, total)``."""
+    with bar(total=0, desc=label, unit="sample", unit_scale=True) as samples:
 
         def update(done: int, total: int) -> None:
-            bar.total = total
-            bar.update(done - bar.n)
+            samples.total = total
+            samples.update(done - samples.n)
 
         yield update

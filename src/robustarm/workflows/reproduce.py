@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from tqdm import tqdm
 
 from robustarm.config import load_experiment
 from robustarm.config.builders import Experiment
@@ -17,7 +16,7 @@ from robustarm.metrics import SETTLING_TOLERANCE
 from robustarm.output.folders import atomic_folder, prepare_output_root
 from robustarm.output.plots.run import figure
 from robustarm.output.plots.workers import plotting
-from robustarm.output.progress import progress_bar
+from robustarm.output.progress import bar, progress_bar
 from robustarm.output.report import write_index, write_report
 from robustarm.result import Result
 from robustarm.workflows.run import describe, lyapunov_of, run_experiment, write_run
@@ -67,9 +66,10 @@ def reproduce(names: Sequence[str], out: Path, *, force: bool = False) -> list[d
     prepare_output_root(out, force=force)  # refuses a foreign folder before anything is simulated
     runs: dict[str, tuple[Experiment, Result]] = {}
     rows = []
-    with plotting() as plotter:
-        for name in tqdm(names, desc="figures", unit="figure", disable=None):
+    with plotting() as plotter, bar(total=len(names), desc="figures", unit="figure") as figures:
+        for name in names:
             rows += _make_figure(name, runs, out, force=force, plotter=plotter)
+            figures.update()
     for name in names:  # reports last: each sees its finished folder, the index all of them
         write_report(out / name, force=force)
     write_index(out, force=force)

@@ -13,14 +13,13 @@ import os
 import zipfile
 from pathlib import Path
 
-from tqdm import tqdm
-
 from robustarm.config import ConfigError, load_experiment
 from robustarm.config.builders import build
 from robustarm.output.animate.figure import DPI, arm_figure
 from robustarm.output.animate.paths import Kinematics, arm_paths
 from robustarm.output.animate.writer import movie_writer
 from robustarm.output.folders import claim_file, record_file
+from robustarm.output.progress import bar
 from robustarm.result import Result
 
 DEFAULT_NAME = "animation.gif"
@@ -55,15 +54,15 @@ def animate_result(
     out_path.parent.mkdir(parents=True, exist_ok=True)
     # Same suffix, so the writers pick the format from the name; renamed when complete.
     partial = out_path.with_name(f".{out_path.stem}.partial{out_path.suffix}")
-    bar = tqdm(
-        total=figure.frames, desc=f"animate {out_path.name}", unit="frame", disable=not progress
+    frames = bar(
+        total=figure.frames, desc=f"animate {out_path.name}", unit="frame", enabled=progress
     )
     try:
-        with bar, writer.saving(figure.figure, str(partial), DPI):
+        with frames, writer.saving(figure.figure, str(partial), DPI):
             for k in range(figure.frames):
                 figure.show(k)
                 writer.grab_frame()
-                bar.update()
+                frames.update()
         os.replace(partial, out_path)
     finally:
         partial.unlink(missing_ok=True)

@@ -62,6 +62,26 @@ def _per_joint(
             )
 
 
+def plot_tracking(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
+    """The joint positions q (solid) against the desired q_d (dashed, the same colour) [rad]:
+    what tracking looks like, where the error plot shows only the difference."""
+    for r, (label, result) in enumerate(runs):
+        for i in range(result.q.shape[1]):
+            color = OKABE_ITO[i % len(OKABE_ITO)]
+            if r == 0:  # the reference is the same for every run of a comparison
+                ax.plot(result.t, result.q_ref[:, i], lw=1.0, ls="--", color=color, alpha=0.7,
+                        label=f"$q_{{d,{i + 1}}}$ (desired)")  # fmt: skip
+            ax.plot(
+                result.t,
+                result.q[:, i],
+                lw=1.2,
+                color=color,
+                ls=LINE_STYLES[r % len(LINE_STYLES)] if r else "-",
+                label=_series_label(label, f"$q_{i + 1}$ ({_joint(result, i)})"),
+            )
+    ax.set(xlabel="time t [s]", ylabel=f"joint position q [{_units(runs, 'rad', 'm')}]")
+
+
 def plot_error(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
     """Position error q̃ = q_d − q per joint [rad]."""
     _per_joint(ax, runs, lambda r: r.e, "\\tilde q")
@@ -172,6 +192,7 @@ def plot_phase(ax: Axes, runs: Sequence[Run], Q: Array | None = None) -> None:
 
 
 PLOTS: dict[str, Callable[[Axes, Sequence[Run], Array | None], None]] = {
+    "tracking": plot_tracking,
     "error": plot_error,
     "torque": plot_torque,
     "rho": plot_rho,

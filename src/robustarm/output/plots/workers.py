@@ -32,7 +32,7 @@ Job = tuple[str, Result, Path, str, str, "Array | None"]  # kind, run, file, tit
 
 def available_plots(result: Result) -> list[str]:
     """The plot kinds this run has data for."""
-    kinds = ["error", "torque", "phase"]
+    kinds = ["tracking", "error", "torque", "phase"]
     needs = (("rho", "rho"), ("vdot", "Vdot"), ("gains", "Kp"))
     return kinds + [kind for kind, signal in needs if signal in result.signals]
 

@@ -14,8 +14,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from tqdm import tqdm
-
+from robustarm.output.progress import bar
 from robustarm.workflows.campaign import storage
 from robustarm.workflows.campaign.executors import Executor, LocalExecutor
 from robustarm.workflows.campaign.resolved import Campaign
@@ -85,36 +84,36 @@ def run_campaign(
     executor.check()  # an unreachable cluster is refused before the folder is made
     done = storage.prepare(out_dir, campaign, resume=resume)
     failures: list[ChunkFailure] = []
-    with tqdm(
+    with bar(
         total=campaign.n_runs,
         initial=len(done),
         desc=campaign.name,
         unit="run",
-        disable=None if progress else True,
+        enabled=progress,
         smoothing=0.1,
-    ) as bar:
+    ) as runs_bar:
 
         def on_done(chunk: Chunk, rows: list[Row]) -> None:
             if sorted(int(row["run"]) for row in rows) != sorted(chunk):
                 raise RuntimeError(f"chunk {chunk[0]}..{chunk[-1]}: rows for other runs")
             storage.write_part(out_dir, rows)
-            bar.update(len(rows))
+            runs_bar.update(len(rows))
 
         def on_failed(chunk: Chunk, attempts: int, error: str) -> None:
             failures.append(ChunkFailure(chunk, attempts, error))
             first_line = error.splitlines()[0] if error else "?"
-            bar.write(
+            runs_bar.write(
                 f"chunk of runs {chunk[0]}..{chunk[-1]} failed {attempts}×: {first_line}",
                 file=sys.stderr,
             )
 
         if len(done) < campaign.n_runs:
             if getattr(executor, "same_machine", False):
-                bar.set_postfix_str("compiling")
+                runs_bar.set_postfix_str("compiling")
                 # A run that fails here fails again in its chunk, where it is reported.
                 with contextlib.suppress(Exception):
                     compile_loops(campaign)
-                bar.set_postfix_str("")
+                runs_bar.set_postfix_str("")
             executor.run(
                 run_chunk,
                 campaign,

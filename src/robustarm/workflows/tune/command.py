@@ -49,11 +49,10 @@ class TuneOutcome:
 
 
 def _progress(tuning: Tuning, study: Any) -> Any:
-    from tqdm import tqdm
-
+    from robustarm.output.progress import bar as progress_bar
     from robustarm.workflows.tune.study import best_trials
 
-    bar = tqdm(total=tuning.file.trials, desc="tune", unit="trial", disable=None, leave=False)
+    bar = progress_bar(total=tuning.file.trials, desc="tune", unit="trial")
 
     def update(study: Any) -> None:
         from robustarm.workflows.tune.study import counted
