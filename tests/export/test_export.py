@@ -19,6 +19,7 @@ from robustarm.config.builders import build
 from robustarm.experiments import resolve_experiment
 from robustarm.export.check import TOLERANCE, check_library, compile_shared
 from robustarm.export.command import export_library
+from robustarm.simulate import run_simulation
 
 needs_cc = pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
 
@@ -180,21 +181,22 @@ def test_the_cli_checks_and_writes_the_build_files(
     assert float(printed[-1].split()[4]) <= TOLERANCE
     names = {p.name for p in out.iterdir()}
     assert {"Makefile", "CMakeLists.txt", "main.c", "seed_fixed_rho16_controller.h"} <= names
-    # main.c runs the loop on logged inputs: one output row per input row, finite torques
+    # main.c replays the check from the logged_inputs.csv that --check wrote (docs/export.md's
+    # last command): one output row per checked step, the Python law's torques.
     exe = tmp_path / "main"
     subprocess.run(["cc", "-Wall", "-Wextra", "-Werror", "-std=c99", "-O2", "-I", str(out),
                     str(out / "main.c"), str(out / "seed_fixed_rho16_controller.c"), "-lm",
                     "-o", str(exe)], check=True)  # fmt: skip
-    rows = [[k * 1e-3, 0, 0, 0, 0, 0.785, 1.571, 0, 0, 0.1, 0.2] for k in range(3)]
-    csv = "t,q1,q2,dq1,dq2,qd1,qd2,dqd1,dqd2,ddqd1,ddqd2\n"
-    csv += "".join(",".join(map(str, r)) + "\n" for r in rows)
-    (tmp_path / "in.csv").write_text(csv)
-    done = subprocess.run([str(exe), str(tmp_path / "in.csv")], capture_output=True, text=True,
-                          check=True)  # fmt: skip
+    done = subprocess.run([str(exe), str(out / "logged_inputs.csv")], capture_output=True,
+                          text=True, check=True)  # fmt: skip
     lines = done.stdout.strip().splitlines()
     assert lines[0].startswith("t,tau_1,tau_2,status,rho,V,Vdot")
-    assert len(lines) == 4
-    assert np.isfinite(np.array(lines[1].split(","), dtype=float)).all()
+    assert len(lines) == 1 + 51
+    tau_c = np.array([line.split(",")[1:3] for line in lines[1:]], dtype=float)
+    e = _experiment("seed_fixed_rho16",
+                    ("simulation.t_final=0.05", "controller.vdot_source=difference"))  # fmt: skip
+    tau_py = run_simulation(e.plant, e.controller, e.trajectory, e.options, engine="reference").tau
+    np.testing.assert_allclose(tau_c, tau_py, rtol=1e-12, atol=1e-9)
 
 
 @pytest.mark.skipif(shutil.which("g++") is None, reason="no C++ compiler")

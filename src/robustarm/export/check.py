@@ -113,6 +113,7 @@ class CheckedController:
     steps: int = 0
     statuses: dict[int, int] = field(default_factory=dict)
     needs_plant_acceleration: bool = False
+    inputs: list[Array] = field(default_factory=list)  # per sample: t, q, dq, q_d, dq_d, ddq_d
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> Any:
         self.c.init(q0, dq0)
@@ -123,6 +124,7 @@ class CheckedController:
     ) -> tuple[Array, Any]:
         tau_py, state = self.python(t, q, dq, ref, state)
         tau_c, status = self.c.step(t, q, dq, ref)
+        self.inputs.append(np.concatenate([[t], q, dq, ref.q, ref.dq, ref.ddq]))
         tau_py = np.asarray(tau_py, dtype=float)
         scale = max(float(np.max(np.abs(tau_py))), TORQUE_FLOOR)
         self.worst_torque = max(self.worst_torque, float(np.max(np.abs(tau_c - tau_py))) / scale)
@@ -150,6 +152,7 @@ class CheckResult:
     steps: int
     statuses: dict[int, int]
     diverged: bool
+    inputs: Array  # (steps, 1 + 5n): what the C read at each sample, in main.c's columns
 
     @property
     def passed(self) -> bool:
@@ -177,5 +180,18 @@ def check_library(
         experiment.plant, checked, experiment.trajectory, options, engine="reference"
     )
     return CheckResult(
-        checked.worst_torque, checked.worst_state, checked.steps, checked.statuses, result.diverged
+        checked.worst_torque,
+        checked.worst_state,
+        checked.steps,
+        checked.statuses,
+        result.diverged,
+        np.array(checked.inputs).reshape(len(checked.inputs), 1 + 5 * n),
     )
+
+
+def inputs_csv(inputs: Array, n: int) -> str:
+    """The check's closed-loop inputs as the CSV that main.c reads (a header, then one sample
+    per line, every double to the last bit): ``DIR_main logged_inputs.csv`` replays the check."""
+    names = ["t"] + [f"{s}_{i + 1}" for s in ("q", "dq", "q_d", "dq_d", "ddq_d") for i in range(n)]
+    rows = (",".join(f"{v:.17g}" for v in row) for row in inputs)
+    return ",".join(names) + "\n" + "\n".join(rows) + "\n"

@@ -20,6 +20,8 @@ from robustarm.export.laws import law_code, refuse_privileged
 from robustarm.export.source import Library, Provenance, c_prefix, library
 from robustarm.output.folders import atomic_folder, check_replaceable
 
+LOGGED_INPUTS = "logged_inputs.csv"  # written by --check: the inputs the checked C loop read
+
 
 def controller_library(controller: Any, prefix: str, origin: Provenance) -> Library:
     """``controller`` (a built law on its model) as C; ConfigError for what cannot be exported."""
@@ -45,14 +47,18 @@ def export_library(experiment: Experiment, *, version: str, date: str | None = N
     return controller_library(experiment.controller, config.name, origin)
 
 
-def write_export(lib: Library, out: Path, *, force: bool = False) -> list[str]:
-    """Write the library, its build files and main.c into ``out``; the names written."""
+def write_export(
+    lib: Library, out: Path, *, force: bool = False, extra: dict[str, str] | None = None
+) -> list[str]:
+    """Write the library, its build files, main.c and ``extra`` (name: text) into ``out``;
+    the names written."""
     files = {
         lib.header_name: lib.header,
         lib.source_name: lib.source,
         "main.c": main_c(lib),
         "Makefile": makefile(lib),
         "CMakeLists.txt": cmakelists(lib),
+        **(extra or {}),
     }
     with atomic_folder(out, force=force) as folder:
         for name, text in files.items():
@@ -70,10 +76,16 @@ def run_export(
     lib = export_library(experiment, version=version)
     lines: list[str] = []
     passed = True
+    extra: dict[str, str] = {}
     if check:
         import tempfile
 
-        from robustarm.export.check import CompilerMissingError, check_library, compile_shared
+        from robustarm.export.check import (
+            CompilerMissingError,
+            check_library,
+            compile_shared,
+            inputs_csv,
+        )
 
         with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
             try:
@@ -92,4 +104,7 @@ def run_export(
             else:
                 lines.append(result.line())
                 passed = result.passed
-    return write_export(lib, out, force=force), lines, passed
+                # What the checked loop fed the C, for main.c: `make && ./NAME_main
+                # logged_inputs.csv` replays the check outside Python.
+                extra[LOGGED_INPUTS] = inputs_csv(result.inputs, experiment.plant.n)
+    return write_export(lib, out, force=force, extra=extra), lines, passed
