@@ -45,7 +45,8 @@ def import_optuna() -> Any:
         import optuna
     except ImportError:
         raise ConfigError(
-            'robustarm tune needs Optuna: pip install "robustarm[tune]" (optuna, cmaes)'
+            "robustarm tune needs Optuna and cmaes: pip install optuna cmaes, or in the "
+            'robustarm clone pip install ".[tune]"'
         ) from None
     return optuna
 
