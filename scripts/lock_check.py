@@ -28,13 +28,14 @@ def canonical(name: str) -> str:
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
-def pins(lock: Path) -> dict[str, tuple[str, str | None]]:
-    """name -> (version, environment marker or None), from a `uv pip compile` lock."""
-    out: dict[str, tuple[str, str | None]] = {}
+def pins(lock: Path) -> list[tuple[str, str, str | None]]:
+    """(name, version, environment marker or None) of every pin of a `uv pip compile` lock; a
+    universal lock pins some names twice, for different Pythons or platforms."""
+    out = []
     for line in lock.read_text(encoding="utf-8").splitlines():
         match = _PIN.match(line.strip())
         if match:
-            out[canonical(match[1])] = (match[2], match[3])
+            out.append((canonical(match[1]), match[2], match[3]))
     return out
 
 
@@ -49,7 +50,7 @@ def differences(lock: Path) -> list[str]:
 
     wanted = {
         name: version
-        for name, (version, marker) in pins(lock).items()
+        for name, version, marker in pins(lock)
         if marker is None or Marker(marker).evaluate()
     }
     have = {k: v for k, v in installed().items() if k not in INSTALLERS}
@@ -63,9 +64,17 @@ def differences(lock: Path) -> list[str]:
     return lines
 
 
+def _versions(lock: Path) -> dict[str, str]:
+    """name -> its pinned versions ("2.4.6 | 2.5.5" where Pythons differ)."""
+    out: dict[str, list[str]] = {}
+    for name, version, _ in pins(lock):
+        out.setdefault(name, []).append(version)
+    return {name: " | ".join(versions) for name, versions in out.items()}
+
+
 def changes(old: Path, new: Path) -> list[str]:
-    before = {k: v for k, (v, _) in pins(old).items()} if old.stat().st_size else {}
-    after = {k: v for k, (v, _) in pins(new).items()}
+    before = _versions(old) if old.stat().st_size else {}
+    after = _versions(new)
     lines = [f"+ {n} {after[n]}" for n in sorted(after.keys() - before)]
     lines += [f"- {n} {before[n]}" for n in sorted(before.keys() - after)]
     lines += [
