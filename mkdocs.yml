@@ -95,5 +95,6 @@ nav:
       - Campaign file: reference/campaign-file.md
       - Python API: reference/api/index.md
   - Design: design.md
+  - Design guide: design-guide.md
   - Reliability: reliability.md
   - Measured figures: figures.md

@@ -67,7 +67,9 @@ def api_pages() -> dict[str, str]:
         "# Python API reference",
         "",
         "Generated from each package's `__all__` and docstrings when the site is built "
-        "(mkdocstrings). Equation numbers are the seed's (`shared/seed/thesis.md`). The "
+        "(mkdocstrings). Equation numbers are the seed's (the thesis *Robust Controller Design "
+        "for Trajectory Tracking of Robot Manipulators in the Presence of Uncertain Dynamical "
+        "Models*). The "
         "packages, top to bottom of the layers ([Design](../../design.md)):",
         "",
         "| package | public names |",

@@ -137,3 +137,11 @@ def test_excite_prints_the_condition_numbers_the_page_gives(tmp_path: Path) -> N
     assert printed is not None, done.stdout
     assert printed[2] == plain  # no search: the same on every machine
     assert low <= float(printed[1]) <= high  # a local search: the page gives the range seen
+
+
+def test_the_pages_stand_alone() -> None:
+    """No page points at files a user of the repository does not have (the workplace's shared/
+    folder): the study is cited by its title, the design guide lives in docs/."""
+    for page in [*PAGES, ROOT / "README.md"]:
+        text = page.read_text(encoding="utf-8")
+        assert "shared/" not in text and "DESIGN.md" not in text, page
