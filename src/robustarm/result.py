@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.metrics import late_window, to_json, tracking_metrics
+from robustarm.resources import check_npz, data_limit
 from robustarm.types import Array, Mask
 
 SERIES_NAMES = ("t", "q", "dq", "q_ref", "dq_ref", "ddq_ref", "e", "de", "tau")
@@ -26,6 +27,7 @@ def read_npz(path: Path) -> dict[str, Array]:
         raise FileNotFoundError(f"{path}: no such file")
     if not zipfile.is_zipfile(path):
         raise ValueError(f"{path}: not a NumPy .npz archive")
+    check_npz(path, limit=data_limit())  # sizes from the headers, before any array is read
     with np.load(path, allow_pickle=False) as data:
         return {key: data[key] for key in data.files}
 

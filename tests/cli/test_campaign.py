@@ -97,7 +97,7 @@ def test_bad_arguments_exit_2(tmp_path) -> None:
         (["campaign", "summary", str(tmp_path)], "not a campaign folder"),
         (["campaign", "summary"], "expected the campaign folder"),
         (["campaign", "seed_payload"], "--out DIR is required"),
-        (["campaign", str(tmp_path / "none.toml"), "--out", str(tmp_path)], "cannot read"),
+        (["campaign", str(tmp_path / "none.toml"), "--out", str(tmp_path)], "no such file"),
     ):
         out = robustarm(*args)
         assert out.returncode == 2 and words in out.stderr, (args, out.stderr)

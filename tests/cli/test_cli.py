@@ -90,7 +90,7 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, words) -> None:
 @pytest.mark.slow
 def test_missing_file_and_unknown_figure(tmp_path) -> None:
     out = robustarm("run", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "x"))
-    assert out.returncode == 2 and "cannot read" in out.stderr
+    assert out.returncode == 2 and "no such file" in out.stderr
     out = robustarm("reproduce", "fig9_9", "--out", str(tmp_path / "x"))
     assert out.returncode == 2 and "fig9_9" in out.stderr and "--list" in out.stderr
     assert not (tmp_path / "x").exists()

@@ -131,7 +131,7 @@ def test_bad_files_name_the_problem(tmp_path, change: str, words: list[str]) -> 
 
 
 def test_unreadable_and_invalid_toml(tmp_path) -> None:
-    with pytest.raises(ConfigError, match="cannot read"):
+    with pytest.raises(ConfigError, match="no such file"):
         load_experiment(tmp_path / "missing.toml")
     with pytest.raises(ConfigError, match="not valid TOML"):
         load_experiment(_write(tmp_path, "this is = = not toml"))

@@ -17,8 +17,8 @@ command                            module
 One dispatch style: each module's ``register(subparsers)`` adds its commands, each with
 ``set_defaults(handler=...)``; :func:`main` parses and calls ``args.handler(args)``. Handlers only
 read arguments and call the workflows (:mod:`robustarm.workflows`), importing them when they run
-so that ``robustarm --help`` stays quick. Bad input raises ConfigError, which :func:`main` turns
-into one line on stderr and exit status 2.
+so that ``robustarm --help`` stays quick. Bad input raises InputError (ConfigError is one), which
+:func:`main` turns into one line on stderr and exit status 2.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from collections.abc import Sequence
 
 from robustarm import __version__
 from robustarm.cli import bench, campaign, experiment, export, identify, study, tune, view
-from robustarm.config import ConfigError
+from robustarm.resources import InputError
 
 EXIT_BAD_INPUT = 2
 EXIT_BROKEN_PIPE = 141  # what a shell reports for a program that SIGPIPE ended (128 + 13)
@@ -71,7 +71,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     try:
         return int(args.handler(args))
-    except ConfigError as exc:
+    except InputError as exc:  # ConfigError among them
         message = str(exc)
         if len(message) > MESSAGE_LIMIT:  # a value echoed whole is no help: cut, say how long
             message = f"{message[:MESSAGE_LIMIT]}… ({len(message)} characters)"

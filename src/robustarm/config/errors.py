@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from robustarm.resources import InputError
 
-class ConfigError(ValueError):
+
+class ConfigError(InputError):
     """An experiment file or override is invalid; the message says where and what was expected."""
 
 

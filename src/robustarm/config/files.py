@@ -15,6 +15,7 @@ import tomli_w
 from robustarm.config.errors import ConfigError, shown
 from robustarm.config.reader import parse_section
 from robustarm.config.schema import ExperimentConfig
+from robustarm.resources import InputError, read_text
 
 
 def apply_override(table: dict[str, Any], assignment: str) -> None:
@@ -29,6 +30,8 @@ def apply_override(table: dict[str, Any], assignment: str) -> None:
         raise ConfigError(f"--set {assignment!r}: expected KEY=VALUE, e.g. controller.rho.rate=15")
     try:
         value = tomllib.loads(f"v = {text.strip()}")["v"]
+    except RecursionError:
+        raise ConfigError(f"--set {key}: the value is nested too deeply to be one") from None
     except tomllib.TOMLDecodeError as exc:
         # Plain words are strings (--set model.com=midpoint); text that starts like a TOML
         # array, table or quoted string but does not parse is a typo to report, not a string.
@@ -133,15 +136,20 @@ def read_toml(path: str | Path, what: str) -> tuple[str, dict[str, Any]]:
     file", ...), or a ConfigError that names the file and what was expected."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")  # a BOM from a Windows editor is fine
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror})") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"{path}: not UTF-8 text (expected a TOML {what})") from None
+        text = read_text(path, what=f"the {what}")  # a regular file, size-bounded, UTF-8
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+    if not text.strip():
+        raise ConfigError(f"{path}: empty (expected a TOML {what})")
     try:
         return text, tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+    except RecursionError:  # arrays or tables nested hundreds deep
+        raise ConfigError(
+            f"{path}: nested too deeply for a TOML {what} (arrays or tables within each other "
+            "hundreds of levels deep)"
+        ) from None
 
 
 def load_table(path: str | Path) -> dict[str, Any]:

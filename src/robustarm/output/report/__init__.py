@@ -12,6 +12,11 @@ What the folder is decides what the report shows:
   every image, table and text file in it.
 
 Images are embedded (data URIs); the report needs no network and no other file.
+
+A folder someone sent is data: the report reads only regular files inside it. A symbolic link
+(robustarm writes none) is never followed, file or folder: it is listed as not read. A text part
+(Markdown, CSV, text, JSON, TOML) shows at most its first :data:`TEXT_SHOWN` bytes, read no
+further; an image or video over :data:`MEDIA_LIMIT` is listed, not embedded.
 """
 
 from __future__ import annotations
@@ -37,6 +42,8 @@ from robustarm.output.report.html import (
     media,
     paragraph,
     preformatted,
+    read_head,
+    read_part,
     table,
     write_page,
 )
@@ -53,6 +60,7 @@ TUNING = "tuning.json"  # what robustarm.workflows.tune.write puts in every tuni
 # How deep a generic folder is searched for images and tables.
 MAX_DEPTH = 3
 REPORTABLE = (*IMAGE_SUFFIXES, ".md", ".csv")
+TEXT_SHOWN = 2**20  # bytes of a text part read and shown (a 200 MB CSV took 2 GB to show 200 rows)
 
 # Within a folder: the prose and summaries first, then tables, images, and raw files folded.
 _FILE_ORDER = {
@@ -67,7 +75,11 @@ Kind = Literal["run", "figure", "reproduce", "campaign", "tune", "files"]
 
 
 def _subfolders(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith("."))
+    return sorted(
+        p
+        for p in folder.iterdir()
+        if p.is_dir() and not p.is_symlink() and not p.name.startswith(".")
+    )
 
 
 def is_figure_folder(folder: Path) -> bool:
@@ -86,8 +98,10 @@ def _reportable_files(folder: Path, depth: int = 0) -> bool:
     for path in folder.iterdir():
         if path.name.startswith("."):
             continue
-        if path.is_file() and path.suffix.lower() in REPORTABLE:
-            return True
+        if (path.is_file() or path.is_symlink()) and path.suffix.lower() in REPORTABLE:
+            return True  # a link is reported as not read, never followed
+        if path.is_symlink():
+            continue
         if path.is_dir() and depth < MAX_DEPTH and _reportable_files(path, depth + 1):
             return True
     return False
@@ -120,7 +134,7 @@ def folder_kind(folder: Path) -> Kind:
 
 def _notes_title(folder: Path) -> str:
     """The first Markdown heading of NOTES.md, or the folder's name."""
-    lines = (folder / "NOTES.md").read_text(encoding="utf-8").splitlines()
+    lines = read_part(folder / "NOTES.md").splitlines()
     return next((line[2:].strip() for line in lines if line.startswith("# ")), folder.name)
 
 
@@ -131,13 +145,13 @@ def _figure_report(folder: Path) -> tuple[str, Markup]:
     main = folder / f"{folder.name}.png"
     images = [main] if main.is_file() else sorted(folder.glob("*.png"))
     parts += [media(path, f"{path.name}: {title}") for path in images]
-    notes = (folder / "NOTES.md").read_text(encoding="utf-8")
+    notes = read_part(folder / "NOTES.md")
     # NOTES.md opens with the caption, which is the page's title already.
     body = "\n".join(notes.splitlines()[1:]) if notes.startswith("# ") else notes
     parts.append(markdown_to_html(body))
     comparison = folder / "comparison.md"
     if comparison.is_file():
-        text = comparison.read_text(encoding="utf-8")
+        text = read_part(comparison)
         if text.strip() not in notes:
             parts += [heading(2, "Comparison"), markdown_to_html(text)]
     parts += [run_section(run, level=2) for run in _subfolders(folder) if is_run_folder(run)]
@@ -149,7 +163,7 @@ def _figure_report(folder: Path) -> tuple[str, Markup]:
 
 def _campaign_header(folder: Path) -> tuple[str, list[Markup]]:
     try:
-        manifest = json.loads((folder / CAMPAIGN_MANIFEST).read_text(encoding="utf-8"))
+        manifest = json.loads(read_part(folder / CAMPAIGN_MANIFEST))
     except (OSError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{folder / CAMPAIGN_MANIFEST}: not valid JSON ({exc})") from None
     campaign = manifest.get("campaign") if isinstance(manifest, dict) else None
@@ -159,7 +173,7 @@ def _campaign_header(folder: Path) -> tuple[str, list[Markup]]:
         parts.append(paragraph(f"Campaign fingerprint {manifest['fingerprint']}.", cls="note"))
     source = folder / CAMPAIGN_SOURCE
     if source.is_file():
-        text = source.read_text(encoding="utf-8")
+        text = read_part(source)
         parts.append(details(f"{CAMPAIGN_SOURCE} (the campaign file as given)", preformatted(text)))
     parquet = sorted(folder.rglob("*.parquet"))
     if parquet:
@@ -171,7 +185,7 @@ def _campaign_header(folder: Path) -> tuple[str, list[Markup]]:
 
 def _tuning_header(folder: Path) -> tuple[str, list[Markup]]:
     try:
-        data = json.loads((folder / TUNING).read_text(encoding="utf-8"))
+        data = json.loads(read_part(folder / TUNING))
     except (OSError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{folder / TUNING}: not valid JSON ({exc})") from None
     name = data.get("name") if isinstance(data, dict) else None
@@ -186,15 +200,25 @@ def _tuning_header(folder: Path) -> tuple[str, list[Markup]]:
 def _file_part(path: Path, level: int) -> Markup:
     suffix = path.suffix.lower()
     if suffix in MEDIA_TYPES:
-        return media(path, path.name)
-    text = path.read_text(encoding="utf-8", errors="replace")
+        return media(path, path.name)  # which says a link is not embedded
+    if path.is_symlink():
+        return paragraph(f"{path.name}: not read — a symbolic link (a report reads only the "
+                         "folder's own files)", cls="note")  # fmt: skip
+    head = read_head(path, TEXT_SHOWN)
+    if head is None:
+        return paragraph(f"{path.name}: not read — not a regular file", cls="note")
+    text, size = head
+    shown = f"{path.name}: the first {TEXT_SHOWN // 2**20} MiB of {size / 2**20:.1f} MiB shown"
+    cut = paragraph(shown, cls="note") if size > TEXT_SHOWN else Markup("")
     if suffix == ".md":
-        return join([heading(level, path.name), markdown_to_html(text, shift=level)])
+        return join([heading(level, path.name), markdown_to_html(text, shift=level), cut])
     if suffix == ".csv":
-        return join([heading(level, path.name), csv_table(text)])
+        if size > TEXT_SHOWN:  # the last line read may be cut short
+            text = text[: text.rfind("\n") + 1]
+        return join([heading(level, path.name), csv_table(text), cut])
     if suffix == ".txt":
-        return join([heading(level, path.name), preformatted(text)])
-    return details(path.name, preformatted(text))
+        return join([heading(level, path.name), preformatted(text), cut])
+    return join([details(path.name, preformatted(text)), cut])
 
 
 def _files(folder: Path, level: int, depth: int, skip: set[str]) -> list[Markup]:
@@ -202,11 +226,11 @@ def _files(folder: Path, level: int, depth: int, skip: set[str]) -> list[Markup]
     folders named in ``skip`` left out)."""
     parts = []
     entries = sorted(p for p in folder.iterdir() if not p.name.startswith("."))
-    files = [p for p in entries if p.is_file() and p.name not in skip]
+    files = [p for p in entries if (p.is_file() or p.is_symlink()) and p.name not in skip]
     for path in sorted(files, key=lambda p: (_FILE_ORDER.get(p.suffix.lower(), 9), p.name)):
         if path.suffix.lower() in _FILE_ORDER:
             parts.append(_file_part(path, level))
-    for path in (p for p in entries if p.is_dir() and p.name not in skip):
+    for path in (p for p in entries if p.is_dir() and not p.is_symlink() and p.name not in skip):
         if is_run_folder(path):
             parts.append(run_section(path, level=level))
         elif depth < MAX_DEPTH:

@@ -14,11 +14,13 @@ import csv
 import html
 import io
 import os
+import stat
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from robustarm.config import ConfigError
 from robustarm.output.folders import GENERATOR, claim_file, record_file
+from robustarm.resources import read_bytes
 
 # SVG is left out on purpose: it can carry scripts and external references.
 MEDIA_TYPES = {
@@ -101,16 +103,47 @@ def details(summary: object, content: object) -> Markup:
     return Markup(f"<details><summary>{esc(summary)}</summary>{esc(content)}</details>")
 
 
+MEDIA_LIMIT = 64 * 2**20  # bytes of one embedded image or video
+
+
+def read_head(path: Path, limit: int) -> tuple[str, int] | None:
+    """The first ``limit`` bytes of the regular file ``path`` as text (UTF-8, undecodable bytes
+    replaced) and its size; None for a symbolic link, a FIFO, a device or what cannot be read:
+    a report of a folder someone sent reads nothing from elsewhere and never blocks."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError:
+        return None
+    with os.fdopen(fd, "rb") as f:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            return None
+        data = f.read(limit)
+    return data.decode("utf-8", errors="replace"), info.st_size
+
+
+def read_part(path: Path, limit: int = 16 * 2**20) -> str:
+    """The text of a file robustarm wrote into the folder (its config, metrics, notes);
+    ConfigError if it is a link, not a regular file, or larger than ``limit``."""
+    head = read_head(path, limit + 1)
+    if head is None:
+        raise ConfigError(f"{path}: not read — a symbolic link or not a regular file")
+    if head[1] > limit:
+        raise ConfigError(f"{path}: {head[1] / 2**20:.0f} MiB, more than robustarm writes there")
+    return head[0]
+
+
 def data_uri(path: Path) -> str:
     """The file as a ``data:`` URI (base64); its type from the suffix.
 
     A symbolic link is refused: a report of a folder someone sent must not embed files from
-    elsewhere on this machine.
+    elsewhere on this machine; so is a file over :data:`MEDIA_LIMIT`.
     """
     if path.is_symlink():
         raise ConfigError(f"{path}: is a symbolic link; reports embed only the folder's own files")
     media = MEDIA_TYPES[path.suffix.lower()]
-    return f"data:{media};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"
+    data = read_bytes(path, what="the image", limit=MEDIA_LIMIT)
+    return f"data:{media};base64,{base64.b64encode(data).decode('ascii')}"
 
 
 def media(path: Path, caption: object) -> Markup:
@@ -121,6 +154,9 @@ def media(path: Path, caption: object) -> Markup:
             "files",
             cls="note",
         )
+    if read_head(path, 0) is None or path.stat().st_size > MEDIA_LIMIT:
+        return paragraph(f"{path.name}: not embedded — not a regular file, or over "
+                         f"{MEDIA_LIMIT // 2**20} MiB", cls="note")  # fmt: skip
     src = esc(data_uri(path))
     if path.suffix.lower() == ".mp4":
         body = f'<video controls loop muted src="{src}"></video>'

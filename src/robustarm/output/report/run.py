@@ -32,8 +32,10 @@ from robustarm.output.report.html import (
     media,
     paragraph,
     preformatted,
+    read_part,
     table,
 )
+from robustarm.resources import inside
 from robustarm.result import read_npz
 
 RUN_FILES = ("config.toml", "series.npz", "metrics.json")
@@ -234,11 +236,18 @@ def run_section(folder: Path, *, level: int = 1) -> Markup:
     """The report of a run folder, its headings starting at ``level``; ConfigError naming the
     path of a missing or unreadable file."""
     for name in RUN_FILES:
-        if not (folder / name).is_file():
-            raise ConfigError(f"{folder / name}: missing; {folder} is not a complete run folder")
+        path = folder / name
+        if path.is_symlink() or not path.is_file():
+            raise ConfigError(
+                f"{path}: missing, a link or not a file; {folder} is not a complete run folder"
+            )
     config = load_experiment(folder / "config.toml")
+    outside = [
+        f for f in (config.plant.urdf, config.model.file)
+        if f is not None and not inside(folder, (folder / f))
+    ]  # fmt: skip
     try:
-        metrics = json.loads((folder / "metrics.json").read_text(encoding="utf-8"))
+        metrics = json.loads(read_part(folder / "metrics.json"))
     except json.JSONDecodeError as exc:
         raise ConfigError(f"{folder / 'metrics.json'}: not valid JSON ({exc})") from None
     if not isinstance(metrics, dict):
@@ -250,6 +259,8 @@ def run_section(folder: Path, *, level: int = 1) -> Markup:
     parts += [heading(level + 1, "What was run"), _what_was_run(config)]
     model: Any = None
     try:
+        if outside:  # a folder someone sent may name any file: nothing outside it is read
+            raise ConfigError(f"its config names {outside[0]}, outside the folder; not read")
         experiment = build(config)
     except (ConfigError, ValueError, ImportError) as exc:
         # A URDF moved or a robot this installation lacks: report what the files say.
@@ -266,7 +277,7 @@ def run_section(folder: Path, *, level: int = 1) -> Markup:
     for path in _animations(folder):
         caption = f"{path.name}: the arm (blue), the desired pose (orange ghost), the tip's path"
         parts += [heading(level + 1, "Animation"), media(path, caption)]
-    config_text = (folder / "config.toml").read_text(encoding="utf-8")
+    config_text = read_part(folder / "config.toml")
     parts.append(details("config.toml (the resolved experiment)", preformatted(config_text)))
     parts.append(details("series.npz (the recorded series)", series))
     return join(parts)
