@@ -51,6 +51,10 @@ def register(sub: Any) -> None:
     p.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
     p.add_argument("--validate", action="append", default=[], type=Path, metavar="FILE",
                    help="a held-out log (repeatable; default: the last --holdout)")  # fmt: skip
+    p.add_argument("--columns", type=Path, default=None, metavar="FILE",
+                   help="a TOML file whose [log] table names the logs' columns and time (t, "
+                   "time_unit, rate, q, dq, tau; e.g. q = 'Position{i}'); default t, q1.., "
+                   "dq1.., tau1..")  # fmt: skip
     p.add_argument("--holdout", type=float, default=0.2, help="fraction held out (default 0.2)")
     p.add_argument("--cutoff", type=float, default=10.0,
                    help="low-pass cutoff [Hz] (zero-phase Butterworth; 10; 0: off)")  # fmt: skip
@@ -119,6 +123,7 @@ def cmd_identify(args: argparse.Namespace) -> int:
             params=_params(args.param),
             validate=args.validate,
             base=args.base,
+            columns=args.columns,
         )
     )
     return 0

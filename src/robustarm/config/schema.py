@@ -101,6 +101,10 @@ class PlantConfig:
     params : overrides of a closed-form robot's parameters (defaults: the seed's values).
     payload : a point mass at the tip [kg] (§3.3). payload_change : a grasp later in the run.
     friction acts in the plant only (the model has its own, [model.friction]).
+    balance_inertia : the URDF's links whose inertia no rigid body has (principal moments that
+    break the triangle inequality, a tensor not positive semidefinite) get their principal
+    moments replaced by their mean, with a warning naming each (MuJoCo's ``balanceinertia``);
+    without it such a plant is refused.
     """
 
     robot: str = "two_link"
@@ -112,6 +116,7 @@ class PlantConfig:
     friction: FrictionConfig = field(default_factory=FrictionConfig)  # the plant's, eq. 2.48
     payload: float = 0.0
     payload_change: PayloadChangeConfig | None = None
+    balance_inertia: bool = False  # repair a URDF's inconsistent link inertias (see above)
 
 
 @dataclass(frozen=True)

@@ -74,15 +74,23 @@ def _chain(config: ChainConfig) -> Model:
         raise ConfigError(f"plant.chain: {exc}") from None
 
 
-def _load(robot: str, urdf: str | None, locked: tuple[str, ...], tip: str, path: str) -> Model:
+def _load(
+    robot: str,
+    urdf: str | None,
+    locked: tuple[str, ...],
+    tip: str,
+    path: str,
+    balance: bool = False,
+) -> Model:
     if urdf is not None:
         from robustarm.models.tree.physics import check_urdf_source
 
         try:
-            check_urdf_source(urdf)  # a bad file is refused before Pinocchio is imported
+            # a bad file is refused before Pinocchio is imported
+            checked = check_urdf_source(urdf, "balance" if balance else "refuse")
             from robustarm.models.tree.build import from_urdf
 
-            return from_urdf(urdf, locked_joints=locked, tip_frame=tip)
+            return from_urdf(checked, locked_joints=locked, tip_frame=tip)
         except ValueError as exc:  # RobotDescriptionError names the file
             raise ConfigError(f"{path}.urdf: {exc}") from None
     if robot not in builtin_robots():
@@ -238,7 +246,7 @@ def build_model_set(config: ExperimentConfig) -> tuple[Model, Model, Model | Non
     if p.chain is not None:
         plant = _chain(p.chain)
     else:
-        plant = _load(p.robot, p.urdf, p.locked_joints, p.tip_frame, "plant")
+        plant = _load(p.robot, p.urdf, p.locked_joints, p.tip_frame, "plant", p.balance_inertia)
     plant = _with_params(plant, p.params, "plant.params", p.robot)
     if m.file is not None:
         model = _model_urdf(m.file, plant)

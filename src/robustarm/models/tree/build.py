@@ -7,7 +7,6 @@ import contextlib
 import os
 import sys
 from collections.abc import Iterator, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,7 +18,12 @@ from robustarm.models.tree.chain import BodyChain, ChainJoint
 from robustarm.models.tree.convert import se3, spatial_inertia
 from robustarm.models.tree.errors import RobotDescriptionError
 from robustarm.models.tree.model import PinocchioModel
-from robustarm.models.tree.physics import URDF_STRING, check_mass_matrix, check_urdf_source
+from robustarm.models.tree.physics import (
+    CheckedUrdf,
+    Inconsistent,
+    check_mass_matrix,
+    check_urdf_source,
+)
 
 
 @contextlib.contextmanager
@@ -37,29 +41,24 @@ def _native_stderr_silenced() -> Iterator[None]:
         os.close(saved)
 
 
-def _parse_urdf(source: str | os.PathLike[str]) -> tuple[Any, str]:
-    """Parse a URDF file path or an XML string; return the tree and the name to report."""
-    check_urdf_source(source)
-    text = os.fspath(source)
-    if isinstance(source, str) and text.lstrip().startswith("<"):
-        try:
-            with _native_stderr_silenced():
-                return pin.buildModelFromXML(text), URDF_STRING
-        except (ValueError, RuntimeError) as error:
-            raise RobotDescriptionError(
-                f"{URDF_STRING}: not a valid URDF model ({error})"
-            ) from None
-    path = Path(text)  # there and XML: check_urdf_source said so
+def _parse_urdf(
+    source: str | os.PathLike[str] | CheckedUrdf, inconsistent: Inconsistent
+) -> tuple[Any, str]:
+    """Parse a URDF file path or an XML string; return the tree and the name to report. A file
+    is read once (bounded, checked) and Pinocchio parses that text, not the path again."""
+    checked = check_urdf_source(source, inconsistent)
+    origin, xml = checked.origin, checked.xml
     try:
         with _native_stderr_silenced():
-            return pin.buildModelFromUrdf(str(path)), str(path)
+            return pin.buildModelFromXML(xml), origin
     except (ValueError, RuntimeError) as error:
-        raise RobotDescriptionError(f"{path}: not a valid URDF model ({error})") from None
+        raise RobotDescriptionError(f"{origin}: not a valid URDF model ({error})") from None
 
 
 def from_urdf(
-    source: str | os.PathLike[str],
+    source: str | os.PathLike[str] | CheckedUrdf,
     *,
+    inconsistent: Inconsistent = "refuse",
     locked_joints: Sequence[str] = (),
     gravity: Vector3 = (0.0, 0.0, -9.81),
     joint_friction: Friction | None = None,
@@ -69,10 +68,12 @@ def from_urdf(
 
     locked_joints : joints frozen at q = 0 and removed (``pinocchio.buildReducedModel``), e.g. a
     gripper's fingers; gravity : g_0 in the world frame [m/s²]; tip_frame : see
-    :class:`PinocchioModel`. Raises :class:`RobotDescriptionError` naming the file for a missing
-    or malformed file, an unknown locked joint or an unsupported joint type.
+    :class:`PinocchioModel`; inconsistent : what to do with a link's inertia that no rigid body
+    has (refuse, warn, balance: :mod:`~robustarm.models.tree.physics`). Raises
+    :class:`RobotDescriptionError` naming the file for a missing or malformed file, an unknown
+    locked joint or an unsupported joint type.
     """
-    tree, origin = _parse_urdf(source)
+    tree, origin = _parse_urdf(source, inconsistent)
     if locked_joints:
         unknown = [name for name in locked_joints if not tree.existJointName(name)]
         if unknown:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from robustarm.resources import InputError
 
-class RobotDescriptionError(ValueError):
+
+class RobotDescriptionError(InputError):
     """A robot description (URDF file or string, chain, frame name) that cannot be built.
 
     The message names the file, or ``<URDF string>`` for XML given in memory, so a command line

@@ -5,22 +5,39 @@ A URDF's ``<inertial>`` is read from the XML itself, because urdfdom turns an un
 positive semidefinite inertia tensor whose principal moments satisfy the triangle inequality; a
 link of mass 0 (a frame such as a tool flange) must have no inertia either. A tree must also
 have a positive definite joint-space inertia B(q): every joint must move some mass or inertia.
+
+Links welded to the world (the root and what fixed joints attach to it) change no joint torque:
+their inertials are never checked. A finite inertia that no rigid body has (not positive
+semidefinite, or breaking the triangle inequality: common in vendors' URDFs) is *inconsistent*;
+what happens to it is the caller's choice (:data:`Inconsistent`): refused (a plant to simulate),
+a warning (``identify``'s start model, which the fit corrects), or balanced — the principal
+moments replaced by their mean, as MuJoCo's compiler option ``balanceinertia`` does — with a
+warning naming each link repaired.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import warnings
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from robustarm.models.bodies import check_inertia_tensor
 from robustarm.models.tree.errors import RobotDescriptionError
+from robustarm.resources import InputError, read_text
 
 _INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+Inconsistent = Literal["refuse", "warn", "balance"]
+"""What to do with a link's inconsistent inertia (see the module's text)."""
+
+
+class InconsistentInertia(UserWarning):
+    """A URDF link's inertia no rigid body has, used as is or balanced (the message says)."""
 
 
 def _number(link: str, quantity: str, text: str | None) -> float:
@@ -38,51 +55,119 @@ def _number(link: str, quantity: str, text: str | None) -> float:
 URDF_STRING = "<URDF string>"  # how a URDF given as text is named in messages
 
 
-def check_urdf_source(source: str | os.PathLike[str]) -> None:
-    """Raise RobotDescriptionError, naming the file, for a URDF (a path, or a document starting
-    with ``<``) that is missing, not XML, or has an inertial no rigid body can have. Needs no
-    Pinocchio, so a bad file is refused before that import."""
+MAX_MOVING_JOINTS = 64
+"""The most joints that move a URDF may have: arms have 6-10, humanoids about 40. Pinocchio's
+data and the checks grow with n² to n³ (a 1,000-link file took 23.6 GB before this bound)."""
+MAX_LINKS = 1024
+"""The most links (fixed frames included) a URDF may have (10,000 crashed urdfdom)."""
+
+
+def urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
+    """(the name to report, the XML) of a URDF path or document (a string starting with ``<``):
+    a file is read once, a regular file of at most TEXT_LIMIT bytes."""
     text = os.fspath(source)
     if isinstance(source, str) and text.lstrip().startswith("<"):
-        origin, xml = URDF_STRING, text
-    else:
-        path = Path(text)
-        if not path.is_file():
-            raise RobotDescriptionError(f"{path}: URDF file not found")
-        origin, xml = str(path), path.read_text(encoding="utf-8", errors="replace")
+        return URDF_STRING, text
+    path = Path(text)
+    try:
+        return str(path), read_text(path, what="URDF file")
+    except InputError as error:
+        raise RobotDescriptionError(str(error)) from None
+
+
+@dataclass(frozen=True)
+class CheckedUrdf:
+    """A URDF that :func:`check_urdf_source` has read and checked: its name, its XML."""
+
+    origin: str
+    xml: str
+
+
+def check_urdf_source(
+    source: str | os.PathLike[str] | CheckedUrdf, inconsistent: Inconsistent = "refuse"
+) -> CheckedUrdf:
+    """The name to report and the XML to build from of a URDF (see :func:`urdf_text`);
+    RobotDescriptionError, naming the file, for one that is missing, not XML, larger than
+    robustarm models (:data:`MAX_MOVING_JOINTS`, :data:`MAX_LINKS`) or has an inertial no body
+    can have (``inconsistent`` says what to do with a finite but inconsistent one; with
+    "balance" the XML returned is the repaired one). Needs no Pinocchio, so a bad file is
+    refused before that import. A CheckedUrdf is returned as it is."""
+    if isinstance(source, CheckedUrdf):
+        return source
+    origin, xml = urdf_text(source)
     try:
         root = ET.fromstring(xml)
     except ET.ParseError as error:
         raise RobotDescriptionError(
             f"{origin}: not a valid URDF model (not XML: {error})"
         ) from None
+    links = sum(1 for _ in root.iter("link"))
+    moving = sum(1 for j in root.iter("joint") if j.get("type", "fixed") not in ("fixed",))
+    if moving > MAX_MOVING_JOINTS or links > MAX_LINKS:
+        raise RobotDescriptionError(
+            f"{origin}: {moving} moving joints and {links} links, over the {MAX_MOVING_JOINTS} "
+            f"and {MAX_LINKS} robustarm models (arms have 6-10 joints, humanoids about 40)"
+        )
     try:
-        check_urdf_inertials(root)
+        problems = check_urdf_inertials(root)
     except RobotDescriptionError as error:
         raise RobotDescriptionError(f"{origin}: {error}") from None
+    if problems and inconsistent == "refuse":
+        link, text = problems[0]
+        raise RobotDescriptionError(
+            f"{origin}: {text}; to simulate it, ask for the repair: balance_inertia = true in "
+            "the [plant] table replaces such a link's principal moments by their mean "
+            "(MuJoCo's balanceinertia)"
+        )
+    for link, text in problems:
+        if inconsistent == "balance":
+            _balance(root, link)
+            text += "; balanced: its principal moments replaced by their mean (balance_inertia)"
+        else:
+            text += "; used as is (the identified model is the physically consistent one)"
+        warnings.warn(f"{origin}: {text}", InconsistentInertia, stacklevel=2)
+    if problems and inconsistent == "balance":
+        xml = ET.tostring(root, encoding="unicode")
+    return CheckedUrdf(origin, xml)
 
 
-def check_urdf_inertials(root: ET.Element) -> None:
-    """Raise RobotDescriptionError naming the link, the quantity and the value of the first
-    ``<inertial>`` of the URDF document ``root`` that no rigid body can have."""
+def welded_links(root: ET.Element) -> set[str]:
+    """The links whose pose never changes: the root link(s) and all that fixed joints attach
+    to them. Their inertia changes no joint torque."""
+    children: dict[str, list[tuple[str, str]]] = {}
+    child_links = set()
+    for joint in root.iter("joint"):
+        parent, child = joint.find("parent"), joint.find("child")
+        if parent is None or child is None:
+            continue
+        p, c = parent.get("link", ""), child.get("link", "")
+        children.setdefault(p, []).append((c, joint.get("type", "fixed")))
+        child_links.add(c)
+    stack = [link.get("name", "") for link in root.iter("link")]
+    stack = [name for name in stack if name not in child_links]
+    welded = set()
+    while stack:
+        name = stack.pop()
+        if name in welded:
+            continue
+        welded.add(name)
+        stack += [c for c, kind in children.get(name, []) if kind == "fixed"]
+    return welded
+
+
+def check_urdf_inertials(root: ET.Element) -> list[tuple[str, str]]:
+    """The links of the URDF document ``root`` (welded ones left out) whose finite inertia is
+    inconsistent, as (link, what breaks which rule); RobotDescriptionError naming the link, the
+    quantity and the value for an ``<inertial>`` that is not even that (not finite, a negative
+    mass, inertia without mass)."""
+    welded = welded_links(root)
+    problems = []
     for link in root.iter("link"):
         name = link.get("name", "?")
         inertial = link.find("inertial")
-        if inertial is None:
-            continue  # a massless frame
-        mass_tag = inertial.find("mass")
-        mass = _number(name, "mass", None if mass_tag is None else mass_tag.get("value"))
-        tensor = inertial.find("inertia")
-        values = {
-            k: _number(name, k, None if tensor is None else tensor.get(k, "0")) for k in _INERTIA
-        }
-        inertia = np.array(
-            [
-                [values["ixx"], values["ixy"], values["ixz"]],
-                [values["ixy"], values["iyy"], values["iyz"]],
-                [values["ixz"], values["iyz"], values["izz"]],
-            ]
-        )
+        if inertial is None or name in welded:
+            continue  # a massless frame, or a body that changes no torque
+        mass, inertia = _inertial(name, inertial)
         if mass < 0:
             raise RobotDescriptionError(
                 f"link {name!r}: mass = {mass:g}: expected a mass >= 0 [kg]"
@@ -97,7 +182,38 @@ def check_urdf_inertials(root: ET.Element) -> None:
         try:
             check_inertia_tensor(f"link {name!r}", inertia, triangle=True)
         except ValueError as exc:
-            raise RobotDescriptionError(str(exc)) from None
+            problems.append((name, str(exc)))
+    return problems
+
+
+def _inertial(name: str, inertial: ET.Element) -> tuple[float, Any]:
+    mass_tag = inertial.find("mass")
+    mass = _number(name, "mass", None if mass_tag is None else mass_tag.get("value"))
+    tensor = inertial.find("inertia")
+    values = {k: _number(name, k, None if tensor is None else tensor.get(k, "0")) for k in _INERTIA}
+    inertia = np.array(
+        [
+            [values["ixx"], values["ixy"], values["ixz"]],
+            [values["ixy"], values["iyy"], values["iyz"]],
+            [values["ixz"], values["iyz"], values["izz"]],
+        ]
+    )
+    return mass, inertia
+
+
+def _balance(root: ET.Element, link_name: str) -> None:
+    """Replace the link's principal moments by their mean: an isotropic tensor trace/3 · I,
+    which every body's moments allow (MuJoCo's balanceinertia does the same)."""
+    for link in root.iter("link"):
+        if link.get("name") != link_name:
+            continue
+        inertial = link.find("inertial")
+        tensor = None if inertial is None else inertial.find("inertia")
+        if tensor is None:
+            return
+        mean = sum(float(tensor.get(k, "0")) for k in ("ixx", "iyy", "izz")) / 3
+        for k in _INERTIA:
+            tensor.set(k, repr(max(mean, 0.0)) if k in ("ixx", "iyy", "izz") else "0")
 
 
 def _joint_of(tree: Any, index: int) -> str:

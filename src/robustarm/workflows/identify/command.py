@@ -12,7 +12,7 @@ import numpy as np
 from robustarm.config import ConfigError, load_experiment
 from robustarm.models.base import Model
 from robustarm.models.robots import builtin_robots, load_robot
-from robustarm.workflows.identify.data import read_log
+from robustarm.workflows.identify.data import read_columns, read_log
 from robustarm.workflows.identify.pipeline import Identification, IdentifyOptions, identify
 from robustarm.workflows.identify.uncertainty import Uncertainty, uncertainty
 
@@ -35,7 +35,8 @@ def start_model(robot: str, params: dict[str, float]) -> Model:
         if params:
             raise ConfigError("--param: a URDF's parameters are the file's")
         try:
-            return from_urdf(robot)
+            # the start model may be inconsistent: a warning, and the fit is the answer
+            return from_urdf(robot, inconsistent="warn")
         except ValueError as exc:
             raise ConfigError(f"--robot: {exc}") from None
     if robot not in builtin_robots():
@@ -109,17 +110,20 @@ def run_identify(
     params: dict[str, float] | None = None,
     validate: list[Path] | None = None,
     base: str | None = None,
+    columns: Path | None = None,
 ) -> str:
-    """The whole command; returns the text it prints. ConfigError on bad input (nothing written)."""
+    """The whole command; returns the text it prints. ConfigError on bad input (nothing written).
+    columns : a TOML file whose [log] table maps the logs' columns (LogColumns)."""
     from robustarm.output.folders import atomic_folder, check_replaceable
     from robustarm.workflows.identify.write import write_outputs
 
-    check_replaceable(out)
+    check_replaceable(out, kind="identify")
     start = start_model(robot, params or {})
     base_path = resolve_base(robot, base)
     started = time.perf_counter()
-    logs = [read_log(p, start.n) for p in data]
-    held = [read_log(p, start.n) for p in validate or []]
+    mapping = read_columns(columns) if columns is not None else None
+    logs = [read_log(p, start.n, mapping) for p in data]
+    held = [read_log(p, start.n, mapping) for p in validate or []]
     ident = identify(logs, start, options, validate=held or None)
     K_norm = _gain_norm(base_path) if base_path is not None else 0.0
     bounds = uncertainty(ident, K_norm=K_norm)
@@ -134,7 +138,7 @@ def run_identify(
         "params": params or {},
         "base": str(base_path) if base_path else "",
     }
-    with atomic_folder(out) as folder:
+    with atomic_folder(out, kind="identify") as folder:
         write_outputs(
             folder, ident, robot=Path(robot).stem if robot.endswith(".urdf") else robot,
             data=data, validate=validate or [], choices=choices, bounds=bounds,

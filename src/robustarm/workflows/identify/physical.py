@@ -64,8 +64,14 @@ def _from_log_cholesky(theta: Array) -> Array:
 
 
 def _to_log_cholesky(J: Array) -> Array:
+    """θ of the nearest physical body to J: a start model's body that no rigid body is (a
+    vendor URDF's inertia breaking the triangle inequality: J not positive semidefinite) starts
+    the fit from J's projection onto the positive definite matrices (eigenvalues floored)."""
     scale = max(float(np.abs(np.diag(J)).max()), 1e-6)
-    L = np.linalg.cholesky(J + 1e-9 * scale * np.eye(4))  # a zero body starts as a tiny one
+    w, V = np.linalg.eigh(0.5 * (J + J.T))
+    floor = 1e-9 * scale  # a zero body starts as a tiny one
+    J = (V * np.maximum(w, floor)) @ V.T + floor * np.eye(4)
+    L = np.linalg.cholesky(J)
     return np.concatenate([np.log(np.diag(L)), L[_LOWER]])
 
 

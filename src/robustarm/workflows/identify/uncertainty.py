@@ -1,8 +1,15 @@
 """How wrong the identified model may still be: the bounds of §3.2 over the identified
 parameters' confidence region, and the bound-based ρ they imply.
 
-The plants the data cannot rule out are the base-parameter vectors inside the 95 % confidence
-ellipsoid of the least-squares fit, (π_b − π̂_b)ᵀ Σ⁻¹ (π_b − π̂_b) ≤ χ²_r(0.95). Every plant's
+The plants the data cannot rule out are physical arms near the fit. Where the model family has a
+physical parametrisation θ (trees: log-Cholesky per body, armatures ≥ 0; closed forms), the
+region is the 95 % confidence ellipsoid of the physically consistent fit in θ,
+(θ − θ̂)ᵀ Σ_θ⁺ (θ − θ̂) ≤ χ²_k(0.95) over the k directions the data observes: every θ is a
+physical arm (each body's pseudo-inertia positive semidefinite), so every plant is one, and the
+region is centred on the consistent estimate. Otherwise (a Lagrangian chain) it is the ellipsoid
+of the least-squares base parameters, (π_b − π̂_b)ᵀ Σ⁻¹ (π_b − π̂_b) ≤ χ²_r(0.95), less its
+plants whose B(q) is not positive definite. How much of that least-squares ellipsoid is not
+physical is reported either way (real data: often most of it). Every plant's
 B(q) and n(q, q̇) come from the base regressor alone (B(q) e_j = Y_b(q, 0, e_j) π_b −
 Y_b(q, 0, 0) π_b, n = Y_b(q, q̇, 0) π_b), so the same code serves every model family. Over the
 states the data visited (the workspace it covered) and over plants on the ellipsoid's boundary:
@@ -10,7 +17,8 @@ states the data visited (the workspace it covered) and over plants on the ellips
 * α = sup ‖I − B⁻¹ B̂‖ (eq. 3.29–3.30), B̂ the identified model's;
 * Φ = sup ‖ñ‖ = sup ‖n̂ − n‖ (eq. 3.31), plus the validation residual's RMS norm (what no
   parameter explains: unmodelled effects and the sensors' noise) as Φ_residual;
-* plants whose B(q) is not positive definite at some state are left out (no arm has them);
+* plants whose B(q) is not positive definite at some state are left out (no arm has them; with
+  the physical region, none should be);
 * B_m, B_M bound ‖B⁻¹‖ (eq. 3.32); ρ = rho0 + rho1 ‖ξ‖ of eq. 3.34 with Q_M = sup ‖q̈‖ of
   the data.
 """
@@ -23,8 +31,9 @@ import numpy as np
 from scipy.stats import chi2
 
 from robustarm.analysis import bound_rho
+from robustarm.config import ConfigError
 from robustarm.models.regressors import model_regressor
-from robustarm.types import Array, Index
+from robustarm.types import Array, Index, Mask
 from robustarm.workflows.identify.blas import one_blas_thread
 from robustarm.workflows.identify.clean import stack
 from robustarm.workflows.identify.pipeline import Identification
@@ -49,15 +58,20 @@ class Uncertainty:
     states: int
     impossible: int = 0
     confidence: float = CONFIDENCE
+    region: str = "least squares"  # "physical" (θ of the consistent fit) or "least squares"
+    ls_not_physical: float = 0.0  # the fraction of the least-squares ellipsoid's plants that are
+    # no arm (B(q) not positive definite at some state of the data)
 
-    def as_dict(self) -> dict[str, float]:
-        return {k: float(v) for k, v in asdict(self).items()}
+    def as_dict(self) -> dict[str, float | str]:
+        return {k: v if isinstance(v, str) else float(v) for k, v in asdict(self).items()}
 
     def describe(self) -> list[str]:
         lines = [
             f"bounds of §3.2 over the data's workspace ({self.states} states) and the "
-            f"{self.confidence:.0%} confidence region ({self.plants} plants on its boundary; "
-            f"{self.impossible} more left out, their B(q) not positive definite):",
+            f"{self.confidence:.0%} confidence region of the {self.region} fit ({self.plants} "
+            f"plants on its boundary; {self.impossible} more left out, their B(q) not positive "
+            f"definite); {self.ls_not_physical:.0%} of the least-squares ellipsoid's plants "
+            "are no arm:",
             f"  α = {self.alpha:.4g} (eq. 3.29–3.30), Φ = {self.Phi:.4g} N·m from the parameters "
             f"+ {self.Phi_residual:.4g} N·m validation residual (eq. 3.31)",
             f"  B_m = {self.B_m:.4g}, B_M = {self.B_M:.4g} 1/(kg·m²) (eq. 3.32), "
@@ -107,23 +121,34 @@ def uncertainty(
         if ident.parametrisation is not None and ident.theta is not None
         else ident.fit.value
     )
-    # Plants on the boundary of the confidence ellipsoid, and its centre.
-    r = base.rank
-    L = np.linalg.cholesky(ident.fit.covariance + 1e-300 * np.eye(r))
-    z = np.random.default_rng(seed).standard_normal((plants, r))
-    z *= np.sqrt(chi2.ppf(CONFIDENCE, r)) / np.linalg.norm(z, axis=1, keepdims=True)
-    pis = np.vstack([ident.fit.value, ident.fit.value + z @ L.T])  # (P, r)
+
+    def positive(pis: Array) -> tuple[Mask, Array, Array]:
+        """The plants among ``pis`` (P, r) whose B(q) is positive definite at every state:
+        (mask, their B (P', S, n, n), its eigenvalues)."""
+        B = np.einsum("sjir,pr->psij", B_cols, pis)  # (P, S, n, n)
+        eig = np.linalg.eigvalsh(B)
+        possible = eig[..., 0].min(axis=1) > 0
+        return possible, B[possible], eig[possible]
+
+    rng = np.random.default_rng(seed)
+    ls_pis = _ellipsoid(ident.fit.value, ident.fit.covariance, plants, rng)
+    ls_possible, _, _ = positive(ls_pis)
+    ls_not_physical = 1.0 - float(ls_possible[1:].mean())
+    physical = _physical_region(ident, plants, rng)
+    region = "physical" if physical is not None else "least squares"
+    pis = physical if physical is not None else ls_pis
+    possible, B, eig = positive(pis)
+    if not possible.any():
+        raise ConfigError(
+            "identify: no plant of the confidence region has a positive definite B(q) at the "
+            "logged states, not even its centre: the data cannot say what arm this is (more "
+            "excitation, or a model family with a physical parametrisation: a URDF tree)"
+        )
     B_hat = np.einsum("sjir,r->sij", B_cols, pi_model)
-    B = np.einsum("sjir,pr->psij", B_cols, pis)  # (P, S, n, n)
-    eig = np.linalg.eigvalsh(B)
-    # A plant whose B(q) is not positive definite somewhere is no arm: the region that counts
-    # is the ellipsoid's physically possible part.
-    possible = eig[..., 0].min(axis=1) > 0
-    B, eig, pis = B[possible], eig[possible], pis[possible]
     B_m, B_M = float(1 / eig[..., -1].max()), float(1 / eig[..., 0].min())
     residual = np.eye(n) - np.linalg.solve(B, np.broadcast_to(B_hat, B.shape))
     alpha = float(np.linalg.norm(residual, ord=2, axis=(-2, -1)).max())
-    n_tilde = np.einsum("sir,pr->psi", n_cols, pi_model - pis)
+    n_tilde = np.einsum("sir,pr->psi", n_cols, pi_model - pis[possible])
     Phi = float(np.linalg.norm(n_tilde, axis=-1).max())
     Phi_residual = float(np.linalg.norm(ident.validation["identified"].rms_residual))
     Q_M = float(np.linalg.norm(data.ddq, axis=-1).max())
@@ -131,5 +156,34 @@ def uncertainty(
     kept = int(possible[1:].sum())  # the centre is not a boundary plant
     return Uncertainty(
         alpha, Phi, Phi_residual, B_m, B_M, Q_M, K_norm, rho0, rho1, kept, len(index),
-        plants - kept,
+        plants - kept, CONFIDENCE, region, ls_not_physical,
     )  # fmt: skip
+
+
+def _ellipsoid(centre: Array, covariance: Array, plants: int, rng: np.random.Generator) -> Array:
+    """The centre, then ``plants`` points on the boundary of its CONFIDENCE ellipsoid : (P+1, r)."""
+    r = centre.size
+    L = np.linalg.cholesky(covariance + 1e-300 * np.eye(r))
+    z = rng.standard_normal((plants, r))
+    z *= np.sqrt(chi2.ppf(CONFIDENCE, r)) / np.linalg.norm(z, axis=1, keepdims=True)
+    return np.vstack([centre, centre + z @ L.T])
+
+
+def _physical_region(ident: Identification, plants: int, rng: np.random.Generator) -> Array | None:
+    """The consistent fit's θ̂, then ``plants`` points on the boundary of θ's CONFIDENCE
+    ellipsoid over the observed directions (Σ_θ's eigenvalues above 1e-12 of the largest),
+    kept within θ's bounds, as base parameters (P+1, r); None without a parametrisation."""
+    param, theta, cov = ident.parametrisation, ident.theta, ident.theta_covariance
+    if param is None or theta is None or cov is None:
+        return None
+    w, V = np.linalg.eigh(0.5 * (cov + cov.T))
+    seen = w > 1e-12 * max(float(w.max()), 1e-300)
+    if not seen.any():
+        return None
+    k = int(seen.sum())
+    z = rng.standard_normal((plants, k))
+    z *= np.sqrt(chi2.ppf(CONFIDENCE, k)) / np.linalg.norm(z, axis=1, keepdims=True)
+    thetas = theta + (z * np.sqrt(w[seen])) @ V[:, seen].T
+    thetas = np.clip(thetas, param.lower, param.upper)
+    base = ident.base
+    return np.vstack([base.base_vector(param.pi(t)) for t in (theta, *thetas)])
