@@ -20,6 +20,6 @@ config = load_experiment(
     (f"simulation.t_final={t_final}", "model.com=midpoint"),
 )
 experiment, result = run_experiment(config)
-with atomic_folder(out) as folder:
+with atomic_folder(out, kind="run") as folder:
     write_run(folder, experiment, result)
 print(f"late max |e| = {result.metrics()['late_max_error']} rad; wrote {out}")

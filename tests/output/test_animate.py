@@ -26,7 +26,7 @@ def make_run(folder: Path, experiment: str, t_final: float) -> Path:
     """Simulate a bundled experiment for ``t_final`` seconds into a run folder."""
     config = load_experiment(bundled_experiments()[experiment], (f"simulation.t_final={t_final}",))
     built, result = run_experiment(config)
-    with atomic_folder(folder) as tmp:
+    with atomic_folder(folder, kind="run") as tmp:
         write_run(tmp, built, result)
     return folder
 

@@ -20,8 +20,8 @@ from robustarm.output.folders import (
 from robustarm.output.report import write_report
 
 
-def _write(target: Path, text: str, *, force: bool = False) -> None:
-    with atomic_folder(target, force=force) as folder:
+def _write(target: Path, text: str, *, force: bool = False, kind: str = "run") -> None:
+    with atomic_folder(target, kind=kind, force=force) as folder:
         (folder / "metrics.json").write_text(text, encoding="utf-8")
         (folder / "plots").mkdir()
         (folder / "plots" / "error.png").write_bytes(b"png")
@@ -50,14 +50,15 @@ def test_a_users_file_that_would_be_overwritten_is_refused_unless_forced(tmp_pat
     _write(target, "first")
     (target / "plots" / "error.png").unlink()
     (target / "plots" / "error.png").write_bytes(b"my own plot")
-    write_marker(target, ["metrics.json"])  # robustarm wrote only metrics.json this time
-    with pytest.raises(ConfigError, match=r"plots/error.png was not written by robustarm"):
+    write_marker(target, ["metrics.json"], "run")  # robustarm wrote only metrics.json this time
+    with pytest.raises(ConfigError, match=r"plots/error.png was not written by robustarm run"):
         _write(target, "second")
     assert (target / "plots" / "error.png").read_bytes() == b"my own plot"
     assert (target / "metrics.json").read_text(encoding="utf-8") == "first"
     assert _hidden(tmp_path) == []
-    _write(target, "forced", force=True)
+    _write(target, "forced", force=True)  # force never deletes the user's file: kept beside
     assert (target / "plots" / "error.png").read_bytes() == b"png"
+    assert (target / "plots" / "error.png.kept").read_bytes() == b"my own plot"
 
 
 def test_a_foreign_folder_is_refused_and_forced_keeps_its_files(tmp_path) -> None:
@@ -73,7 +74,7 @@ def test_a_foreign_folder_is_refused_and_forced_keeps_its_files(tmp_path) -> Non
 
 def test_a_second_writer_is_refused_while_the_first_holds_the_folder(tmp_path) -> None:
     target = tmp_path / "run"
-    with atomic_folder(target) as folder:
+    with atomic_folder(target, kind="run") as folder:
         (folder / "a").write_text("1", encoding="utf-8")
         with pytest.raises(ConfigError, match="another robustarm process is writing it"):
             _write(target, "2")
@@ -91,7 +92,7 @@ def test_temporaries_of_a_killed_writer_are_removed_by_the_next(tmp_path) -> Non
 
 def _racer(target: str, i: int, results: multiprocessing.Queue) -> None:  # type: ignore[type-arg]
     try:
-        with atomic_folder(Path(target)) as folder:
+        with atomic_folder(Path(target), kind="run") as folder:
             (folder / "who").write_text(str(i), encoding="utf-8")
             time.sleep(0.05)
         results.put("ok")
@@ -158,3 +159,38 @@ def test_the_commands_refuse_with_exit_status_2_and_touch_nothing(tmp_path, caps
     assert main(["animate", str(tmp_path), "--out", str(tmp_path / "clip.gif")]) == 2
     assert "clip.gif: exists and was not written by robustarm" in capsys.readouterr().err
     assert (tmp_path / "clip.gif").read_bytes() == b"mine"
+
+
+def test_another_kind_of_command_replaces_nothing(tmp_path) -> None:
+    """`run --out` a tuning folder deleted study.sqlite, best.toml and tuning.json."""
+    target = tmp_path / "tuned"
+    _write(target, "tuning", kind="tune")
+    with pytest.raises(
+        ConfigError, match="holds the output of robustarm tune, which robustarm run"
+    ):
+        _write(target, "run")
+    assert (target / "metrics.json").read_text(encoding="utf-8") == "tuning"
+    _write(target, "run", force=True)  # forced: the tuning's files are kept, clashes beside
+    assert (target / "metrics.json").read_text(encoding="utf-8") == "run"
+    assert (target / "metrics.json.kept").read_text(encoding="utf-8") == "tuning"
+
+
+@pytest.mark.parametrize("marker", ["{}", "not json", '{"written_by": "robustarm"}'])
+def test_a_marker_without_a_list_makes_nothing_robustarms(tmp_path, marker: str) -> None:
+    """A rerun deleted notes.txt where the marker listed no files or could not be read."""
+    target = tmp_path / "run"
+    _write(target, "first")
+    (target / "notes.txt").write_text("mine", encoding="utf-8")
+    (target / MARKER).write_text(marker, encoding="utf-8")
+    assert foreign_files(target, "run") == ["metrics.json", "notes.txt", "plots/error.png"]
+    with pytest.raises(ConfigError, match=r"metrics\.json was not written by robustarm"):
+        _write(target, "second")
+    assert (target / "notes.txt").read_text(encoding="utf-8") == "mine"
+
+
+def test_empty_folders_of_the_user_are_kept(tmp_path) -> None:
+    target = tmp_path / "run"
+    _write(target, "first")
+    (target / "later" / "deeper").mkdir(parents=True)
+    _write(target, "second")
+    assert (target / "later" / "deeper").is_dir()

@@ -75,7 +75,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     from robustarm.output.folders import atomic_folder, check_replaceable
 
     config = _load(args)  # a bad file is refused before the simulation and plots are imported
-    check_replaceable(args.out, force=args.force)  # before minutes of simulation, not after
+    check_replaceable(
+        args.out, kind="run", force=args.force
+    )  # before minutes of simulation, not after
     from robustarm.output.plots.workers import plotting
 
     # Forked now, the plot worker imports matplotlib while this process builds and simulates.
@@ -88,7 +90,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         try:
             with progress_bar(config.name) as progress:
                 experiment, result = run_experiment(config, progress=progress)
-            with atomic_folder(args.out, force=args.force) as folder:  # whole, or not there
+            with atomic_folder(
+                args.out, kind="run", force=args.force
+            ) as folder:  # whole, or not there
                 write_run(folder, experiment, result, plotter=plotter)
         except KeyboardInterrupt:
             print(f"robustarm run: interrupted; nothing was written to {args.out}", file=sys.stderr)

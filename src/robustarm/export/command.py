@@ -60,7 +60,7 @@ def write_export(
         "CMakeLists.txt": cmakelists(lib),
         **(extra or {}),
     }
-    with atomic_folder(out, force=force) as folder:
+    with atomic_folder(out, kind="export", force=force) as folder:
         for name, text in files.items():
             (folder / name).write_text(text, encoding="utf-8")
     return list(files)
@@ -72,7 +72,7 @@ def run_export(
     """Export (and with ``check`` verify) one experiment: (files, the check's lines, passed);
     the last line is ``max relative torque difference: X over N steps``."""
     experiment = build(config)
-    check_replaceable(out, force=force)
+    check_replaceable(out, kind="export", force=force)
     lib = export_library(experiment, version=version)
     lines: list[str] = []
     passed = True

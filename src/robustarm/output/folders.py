@@ -3,11 +3,16 @@
 * A folder is made under a temporary name beside its target and swapped in only when complete
   (the old one renamed aside, the new one renamed in, then the old one deleted), so a reader
   never sees a half-written folder and a killed run leaves the previous one whole.
-* Every folder robustarm writes carries :data:`MARKER`, a JSON file that lists the files it
-  wrote. A rerun replaces those and keeps every other file (a user's ``notes.txt`` or
-  ``mydata/``, carried into the new folder); a file of the user's that the new output would
-  overwrite, or an existing folder without a marker, is refused with one line unless
-  ``force`` is given.
+* Every folder robustarm writes carries :data:`MARKER`, a JSON file that names the command
+  that wrote it (``run``, ``tune``, …) and lists the files it wrote. A rerun of the same kind of
+  command replaces those and keeps every other file (a user's ``notes.txt`` or ``mydata/``,
+  empty folders too, carried into the new folder). Anything else is a clash, refused with one
+  line unless ``force`` is given: an existing folder without a marker, one another kind of
+  command wrote (``run --out`` a tuning folder), a file of the user's the new output would
+  overwrite. A marker that cannot be read, or lists no files, makes nothing robustarm's.
+* ``force`` never deletes what the marker does not list: the files of a folder without a
+  marker, or of another command's output, are kept; a file of the user's that the new output
+  writes too is kept beside it as ``NAME.kept``.
 * While a folder is written its target is locked (``flock`` on ``.NAME.lock`` beside it), so a
   second writer gets one clear line instead of a race; temporaries a killed writer left behind
   are removed by the next writer that holds the lock (no one else can be using them).
@@ -25,20 +30,32 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from robustarm.config import ConfigError
+from robustarm.resources import InputError, read_text
 
 MARKER = ".robustarm-output"
 GENERATOR = "robustarm"  # the generator of every HTML page robustarm writes (a <meta> tag)
 
 
-def _listed(folder: Path) -> set[str] | None:
-    """The files the marker of ``folder`` lists, or None where it lists none (a marker written
-    before markers listed their files: the whole folder counts as robustarm's)."""
+def _marker(folder: Path) -> dict[str, object] | None:
     try:
-        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        data = json.loads(read_text(folder / MARKER, what="robustarm's marker", limit=2**24))
+    except (InputError, ValueError):
         return None
-    files = data.get("files") if isinstance(data, dict) else None
-    return {str(f) for f in files} if isinstance(files, list) else None
+    return data if isinstance(data, dict) else None
+
+
+def _listed(folder: Path) -> set[str]:
+    """The files the marker of ``folder`` lists: none where it cannot be read or lists none."""
+    data = _marker(folder)
+    files = data.get("files") if data is not None else None
+    return {str(f) for f in files} if isinstance(files, list) else set()
+
+
+def _kind(folder: Path) -> str | None:
+    """The command the marker of ``folder`` names (None for markers older than kinds)."""
+    data = _marker(folder)
+    kind = data.get("command") if data is not None else None
+    return kind if isinstance(kind, str) else None
 
 
 def _files(folder: Path) -> list[str]:
@@ -50,35 +67,47 @@ def _files(folder: Path) -> list[str]:
     )
 
 
-def write_marker(folder: Path, files: list[str]) -> None:
-    """Mark ``folder`` as robustarm's, listing ``files`` (relative paths) as written by it."""
-    text = json.dumps({"written_by": "robustarm", "files": sorted(set(files))}, indent=1)
+def _empty_folders(folder: Path) -> list[str]:
+    return sorted(
+        p.relative_to(folder).as_posix()
+        for p in folder.rglob("*")
+        if p.is_dir() and not p.is_symlink() and not any(p.iterdir())
+    )
+
+
+def write_marker(folder: Path, files: list[str], kind: str) -> None:
+    """Mark ``folder`` as written by the robustarm command ``kind``, listing ``files``
+    (relative paths) as its own."""
+    text = json.dumps(
+        {"written_by": "robustarm", "command": kind, "files": sorted(set(files))}, indent=1
+    )
     partial = folder / f"{MARKER}.partial"
     partial.write_text(text + "\n", encoding="utf-8")
     os.replace(partial, folder / MARKER)
 
 
-def foreign_files(folder: Path) -> list[str]:
-    """The files under ``folder`` that robustarm did not write (all of them without a marker)."""
+def foreign_files(folder: Path, kind: str | None = None) -> list[str]:
+    """The files under ``folder`` that robustarm's ``kind`` of command did not write: all of
+    them without a readable marker, or where another kind wrote the folder."""
     if not folder.is_dir():
         return []
-    listed = _listed(folder)
-    if listed is None and (folder / MARKER).exists():
-        return []
-    return [f for f in _files(folder) if listed is None or f not in listed]
+    theirs = _kind(folder)
+    listed = _listed(folder) if kind is None or theirs in (None, kind) else set()
+    return [f for f in _files(folder) if f not in listed]
 
 
-def prepare_output_root(out: Path, *, force: bool = False) -> None:
+def prepare_output_root(out: Path, *, kind: str, force: bool = False) -> None:
     """Make ``out`` (a folder robustarm fills with several outputs) or refuse a foreign one."""
-    check_replaceable(out, force=force)
+    check_replaceable(out, kind=kind, force=force)
     out.mkdir(parents=True, exist_ok=True)
     if not (out / MARKER).exists():
-        write_marker(out, [])
+        write_marker(out, [], kind)
 
 
-def check_replaceable(target: Path, *, force: bool = False) -> None:
-    """Raise ConfigError unless ``target`` may be (re)written: absent, empty, an earlier
-    robustarm output (whose other files will be kept), or any folder with ``force``."""
+def check_replaceable(target: Path, *, kind: str, force: bool = False) -> None:
+    """Raise ConfigError unless ``target`` may be (re)written by the command ``kind``: absent,
+    empty, an earlier output of the same kind (whose other files will be kept), or any folder
+    with ``force`` (whose files will all be kept)."""
     target = Path(target)
     resolved = target.resolve()
     if resolved == Path.cwd() or resolved in Path.cwd().parents:
@@ -87,10 +116,19 @@ def check_replaceable(target: Path, *, force: bool = False) -> None:
         return
     if not target.is_dir():
         raise ConfigError(f"--out {target}: exists and is not a folder")
-    if not force and any(target.iterdir()) and not (target / MARKER).exists():
+    if force or not any(target.iterdir()):
+        return
+    if not (target / MARKER).exists():
         raise ConfigError(
             f"--out {target}: exists, is not empty and was not written by robustarm; "
             "choose a new folder (or pass --force to write into it, keeping its files)"
+        )
+    theirs = _kind(target)
+    if theirs is not None and theirs != kind:
+        raise ConfigError(
+            f"--out {target}: holds the output of robustarm {theirs}, which robustarm {kind} "
+            "does not replace; choose a new folder (or pass --force to write into it, keeping "
+            "every file there)"
         )
 
 
@@ -129,22 +167,27 @@ def _remove_stale(target: Path) -> None:
             shutil.rmtree(stale, ignore_errors=True)
 
 
-def _carry(user: list[str], old: Path, new: Path) -> None:
-    """Move the user's files from the old folder into the new one."""
+def _carry(user: list[str], clash: list[str], empty: list[str], old: Path, new: Path) -> None:
+    """Move the user's files (and empty folders) from the old folder into the new one; a file
+    the new folder has too (a clash passed with force) is kept beside it as NAME.kept."""
     for rel in user:
-        destination = new / rel
+        destination = new / (f"{rel}.kept" if rel in clash else rel)
         destination.parent.mkdir(parents=True, exist_ok=True)
         os.replace(old / rel, destination)
+    for rel in empty:
+        (new / rel).mkdir(parents=True, exist_ok=True)
 
 
 @contextlib.contextmanager
-def atomic_folder(target: Path, *, force: bool = False) -> Iterator[Path]:
-    """Yield a fresh temporary folder that replaces ``target`` once the block succeeds.
+def atomic_folder(target: Path, *, kind: str, force: bool = False) -> Iterator[Path]:
+    """Yield a fresh temporary folder that replaces ``target`` once the block succeeds; the
+    command ``kind`` ("run", "tune", …) is written in its marker.
 
-    The files of ``target`` that robustarm did not write are kept (moved into the new folder);
-    one that the new folder also has is refused (ConfigError, nothing changed) unless ``force``.
+    The files of ``target`` that this kind of command did not write are kept (moved into the
+    new folder); one that the new folder also has is refused (ConfigError, nothing changed), or
+    with ``force`` kept as NAME.kept.
     """
-    check_replaceable(Path(target), force=force)
+    check_replaceable(Path(target), kind=kind, force=force)
     target = Path(target).resolve()
     target.parent.mkdir(parents=True, exist_ok=True)
     with _locked(target):
@@ -154,16 +197,18 @@ def atomic_folder(target: Path, *, force: bool = False) -> Iterator[Path]:
         try:
             yield tmp
             written = _files(tmp)
-            user = foreign_files(target)
+            user = foreign_files(target, kind)
             clash = sorted(set(user) & set(written))
             if clash and not force:
                 raise ConfigError(
-                    f"--out {target}: {clash[0]} was not written by robustarm and would be "
-                    "overwritten; move it away or pass --force"
+                    f"--out {target}: {clash[0]} was not written by robustarm {kind} and would "
+                    "be overwritten; move it away (or pass --force to keep it as "
+                    f"{clash[0]}.kept)"
                 )
-            write_marker(tmp, written)
+            empty = _empty_folders(target) if target.is_dir() else []
+            write_marker(tmp, written, kind)
             if target.exists():
-                _carry([f for f in user if f not in clash], target, tmp)
+                _carry(user, clash, [e for e in empty if not (tmp / e).exists()], target, tmp)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
@@ -194,8 +239,7 @@ def claim_file(path: Path, *, force: bool = False) -> None:
         return
     if path.is_dir():
         raise ConfigError(f"{path}: is a folder; expected a file name")
-    listed = _listed(path.parent)
-    ours = (path.parent / MARKER).exists() and (listed is None or path.name in listed)
+    ours = path.name in _listed(path.parent)
     if not ours and not (path.suffix == ".html" and _is_our_page(path)):
         raise ConfigError(
             f"{path}: exists and was not written by robustarm; choose another name or pass --force"
@@ -205,9 +249,9 @@ def claim_file(path: Path, *, force: bool = False) -> None:
 def record_file(path: Path) -> None:
     """Add ``path`` to its folder's marker, where the folder is robustarm's."""
     folder = Path(path).parent
-    listed = _listed(folder)
-    if (folder / MARKER).exists() and listed is not None:
-        write_marker(folder, [*listed, Path(path).name])
+    data = _marker(folder)
+    if data is not None and isinstance(data.get("files"), list):
+        write_marker(folder, [*_listed(folder), Path(path).name], _kind(folder) or "robustarm")
 
 
 __all__ = [

@@ -88,7 +88,7 @@ def check_comparable(configs: Sequence[ExperimentConfig]) -> None:
 
 def compare(configs: Sequence[ExperimentConfig], out: Path, *, force: bool = False) -> str:
     """Run the experiments and write the comparison folder; returns the Markdown table."""
-    check_replaceable(out, force=force)
+    check_replaceable(out, kind="compare", force=force)
     check_comparable(configs)
     made = []
     for config in configs:
@@ -96,7 +96,7 @@ def compare(configs: Sequence[ExperimentConfig], out: Path, *, force: bool = Fal
             made.append(run_experiment(config, progress=progress))
     runs = [(experiment.config.name, result) for experiment, result in made]
     table = comparison_table(runs)
-    with atomic_folder(out, force=force) as folder:
+    with atomic_folder(out, kind="compare", force=force) as folder:
         names = [name for name, _ in runs]
         what = " vs ".join(names) if len(names) <= 3 else f"{len(names)} controllers"
         for kind in COMPARE_PLOTS:

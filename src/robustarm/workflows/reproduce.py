@@ -63,7 +63,9 @@ def draw_figure(
 
 def reproduce(names: Sequence[str], out: Path, *, force: bool = False) -> list[dict[str, Any]]:
     """Make the named figures under ``out``; each experiment is simulated once and shared."""
-    prepare_output_root(out, force=force)  # refuses a foreign folder before anything is simulated
+    prepare_output_root(
+        out, kind="reproduce", force=force
+    )  # refuses a foreign folder before anything is simulated
     runs: dict[str, tuple[Experiment, Result]] = {}
     rows = []
     with plotting() as plotter, bar(total=len(names), desc="figures", unit="figure") as figures:
@@ -88,7 +90,7 @@ def _make_figure(
     rows = []
     spec = FIGURES[name]
     fig, made = draw_figure(name, runs)
-    with atomic_folder(out / name, force=force) as folder:
+    with atomic_folder(out / name, kind="reproduce", force=force) as folder:
         fig.savefig(folder / f"{name}.png", dpi=110)
         lines = [f"# {spec.caption}", "", f"Made by `robustarm reproduce {name}`."]
         for label, experiment, result in made:

@@ -37,7 +37,7 @@ def _worst(out: Path, table: pa.Table, campaign: Campaign, errors: np.ndarray) -
     title = f"{campaign.name}: worst run {worst} ({spec.point.label}, sample {spec.sample})"
     sampled = ", ".join(f"{k} = {v:.4g}" for k, v in spec.sampled)
     notes = (f"sampled: {sampled}; " if sampled else "") + describe(experiment)
-    with atomic_folder(out / "worst_run") as folder, plotting() as plotter:
+    with atomic_folder(out / "worst_run", kind="run") as folder, plotting() as plotter:
         write_run(folder, experiment, result, title=title, plotter=plotter)
     path = out / "worst_error.png"
     from robustarm.output.plots.run import figure

@@ -103,7 +103,7 @@ def tune(
     if cluster is not None:
         executor = DaskExecutor(cluster)
         executor.check()  # an unreachable cluster: refused before DIR is made
-    prepare_output_root(out)
+    prepare_output_root(out, kind="tune")
     directions = [o.direction for o in file.objectives]
     study = open_study(
         out / STUDY_FILE,

@@ -106,12 +106,23 @@ def open_study(
     optuna = import_optuna()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     quiet_optuna()
-    exists = path.is_file()
+    exists = path.exists() or path.is_symlink()
     if exists and not resume:
         raise ConfigError(
             f"--out {path.parent}: holds a tuning study already ({path.name}); pass --resume to "
             "continue it (or join it from another process), or choose a new folder"
         )
+    if exists:
+        # Optuna writes its tables into any SQLite file it is given. A process that joins while
+        # the first is still creating the study sees it half made: a few tries, then refused.
+        for attempt in range(5):
+            try:
+                check_study_file(path)
+                break
+            except ConfigError:
+                if attempt == 4:
+                    raise
+                time.sleep(0.5)
     storage = _storage(path)
     study = optuna.create_study(
         storage=storage,
@@ -129,6 +140,39 @@ def open_study(
             "values); choose a new folder, or resume with the same file"
         )
     return study
+
+
+def check_study_file(path: Path) -> None:
+    """ConfigError unless ``path`` is a study robustarm made: a regular SQLite file whose
+    Optuna tables hold the study STUDY_NAME with a tuning file's fingerprint. Read-only, before
+    Optuna opens it (which would add its tables to any database)."""
+    import sqlite3
+
+    from robustarm.resources import InputError, regular_file
+
+    not_ours = (
+        f"--out {path.parent}: {path.name} is not a study robustarm made; choose a new folder"
+    )
+    try:
+        regular_file(path, what="the study", limit=2**40)
+        with path.open("rb") as f:
+            if f.read(16) != b"SQLite format 3\x00":
+                raise ConfigError(f"{not_ours} (not an SQLite database)")
+        connection = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        try:
+            rows = connection.execute(
+                "SELECT a.value_json FROM studies s JOIN study_user_attributes a "
+                "ON a.study_id = s.study_id WHERE s.study_name = ? AND a.key = 'fingerprint'",
+                (STUDY_NAME,),
+            ).fetchall()
+        finally:
+            connection.close()
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+    except sqlite3.Error as exc:
+        raise ConfigError(f"{not_ours} ({exc})") from None
+    if not rows:
+        raise ConfigError(f"{not_ours} (no robustarm study in it)")
 
 
 def _storage(path: Path) -> Any:

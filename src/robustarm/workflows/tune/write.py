@@ -225,7 +225,7 @@ def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: in
         values = [plant_values(e.metrics, e.diverged, o.metric, o.joints)
                   for e in (start_held, best_held)]  # fmt: skip
         written.append(plots.holdout_figure(values[0], values[1], o, out, file.holdout))
-    write_marker(out, written)
+    write_marker(out, written, "tune")
     if not quiet:
         if front:
             print(_summary(tuning, report))
