@@ -194,6 +194,28 @@ def check_npz(path: str | Path, *, limit: int) -> None:
         )
 
 
+def json_safe(value: object) -> object:
+    """``value`` with NumPy numbers and arrays as Python ones and every NaN or infinity as
+    None: JSON has neither, and ``json.dumps`` would write ``NaN``, which no JSON reader takes."""
+    if isinstance(value, dict):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, str | bytes):
+        return json_safe(value.tolist())  # a NumPy array or scalar
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def json_text(value: object, *, indent: int | None = 1) -> str:
+    """The JSON text of ``value`` (see :func:`json_safe`), valid for any reader: what every
+    JSON file robustarm writes holds."""
+    import json
+
+    return json.dumps(json_safe(value), indent=indent, allow_nan=False) + "\n"
+
+
 def inside(folder: str | Path, path: str | Path) -> bool:
     """Whether ``path``, links resolved, lies within ``folder`` (links resolved): what a
     command reading a folder it did not write may open."""
@@ -209,6 +231,8 @@ __all__ = [
     "check_npz",
     "data_limit",
     "inside",
+    "json_safe",
+    "json_text",
     "memory_limit",
     "npz_sizes",
     "physical_memory",

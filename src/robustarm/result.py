@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.metrics import late_window, to_json, tracking_metrics
-from robustarm.resources import check_npz, data_limit
+from robustarm.resources import check_npz, data_limit, json_text
 from robustarm.types import Array, Mask
 
 SERIES_NAMES = ("t", "q", "dq", "q_ref", "dq_ref", "ddq_ref", "e", "de", "tau")
@@ -111,8 +111,8 @@ class Result:
         folder = Path(folder)
         arrays = {**self.series(), "joint_units": np.array(self.joint_units, dtype=str)}
         np.savez_compressed(folder / "series.npz", **arrays)  # type: ignore[arg-type]
-        text = json.dumps(to_json(self.metrics()), indent=2)
-        (folder / "metrics.json").write_text(text + "\n", encoding="utf-8")
+        text = json_text(to_json(self.metrics()), indent=2)
+        (folder / "metrics.json").write_text(text, encoding="utf-8")
 
     @classmethod
     def load(cls, folder: str | Path) -> Result:

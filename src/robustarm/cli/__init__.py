@@ -24,6 +24,7 @@ so that ``robustarm --help`` stays quick. Bad input raises InputError (ConfigErr
 from __future__ import annotations
 
 import argparse
+import errno
 import gc
 import os
 import sys
@@ -35,6 +36,8 @@ from robustarm.cli import bench, campaign, experiment, export, identify, study, 
 from robustarm.resources import InputError
 
 EXIT_BAD_INPUT = 2
+WRITE_ERRORS = {errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.EDQUOT,
+                errno.ENOTDIR, errno.EEXIST, errno.EISDIR, errno.ENAMETOOLONG}  # fmt: skip
 EXIT_BROKEN_PIPE = 141  # what a shell reports for a program that SIGPIPE ended (128 + 13)
 MESSAGE_LIMIT = 1000  # characters of an error message printed
 REGISTRATIONS = (
@@ -71,6 +74,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     try:
         return int(args.handler(args))
+    except OSError as exc:
+        if exc.errno not in WRITE_ERRORS:
+            raise
+        # A read-only or full disk, --out under a file: what the system said, on one line.
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"robustarm {args.command}: error: {where}{exc.strerror}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except InputError as exc:  # ConfigError among them
         message = str(exc)
         if len(message) > MESSAGE_LIMIT:  # a value echoed whole is no help: cut, say how long

@@ -4,10 +4,16 @@ and the trajectory that excites it."""
 from __future__ import annotations
 
 import argparse
+import math
+import os
 from pathlib import Path
 from typing import Any
 
 from robustarm.config import ConfigError
+
+MAX_HARMONICS = 50  # per joint: 100,000 ran for minutes before any check
+MAX_ITERATIONS = 100_000
+EXCITE_SIGNATURE = "# An exciting trajectory for "  # the first line excite writes
 
 
 def _params(assignments: list[str]) -> dict[str, float]:
@@ -95,6 +101,8 @@ def register(sub: Any) -> None:
                    help="fraction of each joint's position range used (default 0.8)")  # fmt: skip
     e.add_argument("--iterations", type=int, default=60, help="optimiser iterations (default 60)")
     e.add_argument("--seed", type=int, default=0, help="the optimiser's random start (default 0)")
+    e.add_argument("--force", action="store_true",
+                   help="overwrite FILE even if robustarm did not write it")  # fmt: skip
     _add_robot(e)
     e.set_defaults(handler=cmd_excite)
 
@@ -134,10 +142,19 @@ def cmd_excite(args: argparse.Namespace) -> int:
     from robustarm.workflows.identify.excite import Limits, design_excitation, trajectory_toml
 
     for name in ("period", "max_velocity", "max_acceleration", "margin"):
-        if not getattr(args, name) > 0:
-            raise ConfigError(f"--{name.replace('_', '-')} = {getattr(args, name)!r}: expected > 0")
-    if args.harmonics < 1 or args.iterations < 1:
-        raise ConfigError("--harmonics, --iterations: expected integers >= 1")
+        value = getattr(args, name)
+        if not (math.isfinite(value) and value > 0):
+            raise ConfigError(
+                f"--{name.replace('_', '-')} = {value!r}: expected a finite value > 0"
+            )
+    if not 1 <= args.harmonics <= MAX_HARMONICS or not 1 <= args.iterations <= MAX_ITERATIONS:
+        raise ConfigError(
+            f"--harmonics {args.harmonics}, --iterations {args.iterations}: expected integers in "
+            f"1..{MAX_HARMONICS} and 1..{MAX_ITERATIONS}"
+        )
+    from robustarm.output.folders import claim_file
+
+    claim_file(args.out, force=args.force, signature=EXCITE_SIGNATURE)  # before the search
     model = start_model(args.robot, _params(args.param))
     limits = Limits.of(model, args.max_velocity, args.max_acceleration, args.margin)
     excitation = design_excitation(
@@ -145,7 +162,9 @@ def cmd_excite(args: argparse.Namespace) -> int:
         iterations=args.iterations, seed=args.seed,
     )  # fmt: skip
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(trajectory_toml(excitation, args.robot), encoding="utf-8")
+    partial = args.out.with_name(f".{args.out.name}.partial")
+    partial.write_text(trajectory_toml(excitation, args.robot), encoding="utf-8")
+    os.replace(partial, args.out)  # whole, or the old file as it was
     print(
         f"cond(W_b) = {excitation.condition:.4g} (a plain sinusoid of the same limits: "
         f"{excitation.baseline_condition:.4g}); wrote {args.out}"

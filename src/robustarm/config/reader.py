@@ -51,13 +51,20 @@ def _is_matrix(annotation: Any) -> bool:
     )
 
 
+MAX_INTEGER = 2**63 - 1  # an integer key's bound (a seed, a count): what NumPy can hold
+
+
 def _number(value: Any, path: str) -> float:
     if isinstance(value, bool):
         raise ConfigError(f"{path} = {shown(value)}: expected a number, got a boolean")
     if isinstance(value, int | float):
-        if not math.isfinite(value):
+        try:
+            number = float(value)  # a 401-digit integer overflows here
+        except OverflowError:
+            number = math.inf
+        if not math.isfinite(number):
             raise ConfigError(f"{path} = {shown(value)}: expected a finite number")
-        return float(value)
+        return number
     if isinstance(value, str):
         try:
             return parse_number(value)
@@ -99,6 +106,8 @@ def _value(annotation: Any, value: Any, path: str) -> Any:
     if annotation is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{path} = {shown(value)}: expected an integer")
+        if abs(value) > MAX_INTEGER:
+            raise ConfigError(f"{path} = {shown(value)}: expected an integer of at most 2**63 - 1")
         return value
     if annotation is str:
         if not isinstance(value, str):

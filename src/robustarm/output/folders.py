@@ -112,6 +112,9 @@ def check_replaceable(target: Path, *, kind: str, force: bool = False) -> None:
     resolved = target.resolve()
     if resolved == Path.cwd() or resolved in Path.cwd().parents:
         raise ConfigError(f"--out {target}: is the current folder or one above it; name a new one")
+    above = next((p for p in target.parents if p.exists()), None)
+    if above is not None and not above.is_dir():
+        raise ConfigError(f"--out {target}: {above} is a file, not a folder to write into")
     if not target.exists():
         return
     if not target.is_dir():
@@ -223,6 +226,14 @@ def atomic_folder(target: Path, *, kind: str, force: bool = False) -> Iterator[P
         shutil.rmtree(old, ignore_errors=True)
 
 
+def _starts_with(path: Path, signature: str) -> bool:
+    try:
+        with path.open("rb") as f:
+            return f.read(len(signature.encode())).decode("utf-8", "replace") == signature
+    except OSError:
+        return False
+
+
 def _is_our_page(path: Path) -> bool:
     try:
         head = path.read_text(encoding="utf-8", errors="replace")[:2000]
@@ -231,15 +242,16 @@ def _is_our_page(path: Path) -> bool:
     return f'<meta name="generator" content="{GENERATOR}">' in head
 
 
-def claim_file(path: Path, *, force: bool = False) -> None:
+def claim_file(path: Path, *, force: bool = False, signature: str = "") -> None:
     """Raise ConfigError if writing ``path`` would overwrite a file robustarm did not write:
-    one its folder's marker does not list (nor, for an HTML page, robustarm's generator tag)."""
+    one its folder's marker does not list (nor, for an HTML page, robustarm's generator tag;
+    nor a text file whose first line starts with ``signature``, the line robustarm writes)."""
     path = Path(path)
-    if force or not (path.exists() or path.is_symlink()):
-        return
     if path.is_dir():
         raise ConfigError(f"{path}: is a folder; expected a file name")
-    ours = path.name in _listed(path.parent)
+    if force or not (path.exists() or path.is_symlink()):
+        return
+    ours = path.name in _listed(path.parent) or (bool(signature) and _starts_with(path, signature))
     if not ours and not (path.suffix == ".html" and _is_our_page(path)):
         raise ConfigError(
             f"{path}: exists and was not written by robustarm; choose another name or pass --force"

@@ -28,6 +28,7 @@ import pyarrow.parquet as pq  # type: ignore[import-untyped]
 
 from robustarm.config import ConfigError
 from robustarm.metrics import METRIC_NAMES
+from robustarm.resources import InputError, data_limit, json_text, read_text, regular_file
 from robustarm.workflows.campaign.resolved import Campaign
 from robustarm.workflows.campaign.worker import ID_COLUMNS, LAST_COLUMNS, Row
 
@@ -73,25 +74,36 @@ def _first_difference(old: Any, new: Any, path: str = "") -> str:
 
 def read_manifest(folder: Path) -> dict[str, Any]:
     path = Path(folder) / MANIFEST
+    if not (path.exists() or path.is_symlink()):
+        raise ConfigError(f"{folder}: not a campaign folder (no {MANIFEST})")
     try:
-        data: dict[str, Any] = json.loads(path.read_text(encoding="utf-8"))
-    except OSError:
-        raise ConfigError(f"{folder}: not a campaign folder (no {MANIFEST})") from None
+        data = json.loads(read_text(path, what="the campaign manifest"))
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
     except json.JSONDecodeError as exc:
         raise ConfigError(f"{path}: not valid JSON ({exc})") from None
-    if data.get("format") != FORMAT:
-        raise ConfigError(f"{path}: format {data.get('format')!r}, expected {FORMAT}")
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise ConfigError(f"{path}: format {found!r}, expected {FORMAT} (not robustarm's manifest)")
+    if not isinstance(data.get("campaign"), dict):
+        raise ConfigError(f"{path}: no campaign in it (not robustarm's manifest, or damaged)")
     return data
 
 
 def read_campaign(folder: Path) -> Campaign:
     """The resolved campaign recorded in a campaign folder."""
-    return Campaign.from_json(read_manifest(folder)["campaign"])
+    path = Path(folder) / MANIFEST
+    try:
+        return Campaign.from_json(read_manifest(folder)["campaign"])
+    except ConfigError:
+        raise
+    except (KeyError, TypeError, ValueError) as exc:  # a manifest edited by hand
+        raise ConfigError(f"{path}: its campaign cannot be read ({exc!r}); damaged?") from None
 
 
 def _manifest_bytes(campaign: Campaign) -> bytes:
     data = {"format": FORMAT, "fingerprint": campaign.fingerprint(), "campaign": campaign.to_json()}
-    return (json.dumps(data, indent=1) + "\n").encode("utf-8")
+    return json_text(data).encode("utf-8")
 
 
 def prepare(folder: Path, campaign: Campaign, *, resume: bool) -> set[int]:
@@ -152,12 +164,16 @@ def _set_aside(part: Path, error: Exception) -> None:
 
 
 def done_runs(folder: Path) -> set[int]:
-    """The runs of every readable part on disk (unreadable parts are set aside)."""
+    """The runs of every readable part on disk (unreadable parts are set aside). A part is
+    read whole, every column: one whose run column reads but whose other data pages are
+    damaged would otherwise count as done and break every later table."""
     done: set[int] = set()
     for part in list(_parts(folder)):
         try:
-            runs = pq.read_table(part, columns=["run"]).column("run").to_pylist()
-        except (pa.ArrowException, OSError) as exc:
+            table = pq.read_table(part)
+            table.validate(full=True)
+            runs = table.column("run").to_pylist()
+        except (pa.ArrowException, OSError, KeyError) as exc:
             _set_aside(part, exc)
             continue
         done.update(runs)
@@ -226,7 +242,7 @@ def write_failures(folder: Path, failures: Sequence[dict[str, Any]]) -> Path | N
     if not failures:
         path.unlink(missing_ok=True)
         return None
-    _write_atomic(path, (json.dumps(list(failures), indent=1) + "\n").encode("utf-8"))
+    _write_atomic(path, json_text(list(failures)).encode("utf-8"))
     return path
 
 
@@ -234,4 +250,13 @@ def read_results(folder: Path) -> pa.Table:
     path = Path(folder) / TABLE
     if not path.is_file():
         raise ConfigError(f"{folder}: no {TABLE} (run the campaign first)")
-    return pq.read_table(path)
+    try:
+        regular_file(path, what="the results table", limit=data_limit())
+        return pq.read_table(path)
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+    except (pa.ArrowException, OSError) as exc:
+        raise ConfigError(
+            f"{path}: not a readable Parquet table ({str(exc).splitlines()[0][:120]}); "
+            "rerun the campaign with --resume to write it again"
+        ) from None

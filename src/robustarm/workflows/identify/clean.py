@@ -47,8 +47,12 @@ class Cleaning:
             raise ConfigError(f"cutoff = {self.cutoff!r}: expected a frequency >= 0 [Hz]")
         if self.order < 1 or self.decimate < 1:
             raise ConfigError("order and decimate: expected integers >= 1")
-        if self.dt is not None and not self.dt > 0:
+        if self.dt is not None and not (np.isfinite(self.dt) and self.dt > 0):
             raise ConfigError(f"dt = {self.dt!r}: expected a step > 0 [s]")
+        if self.trim is not None and not (np.isfinite(self.trim) and self.trim >= 0):
+            raise ConfigError(f"trim = {self.trim!r}: expected a time >= 0 [s] dropped at each end")
+        if not np.isfinite(self.torque_shift):
+            raise ConfigError(f"torque_shift = {self.torque_shift!r}: expected a finite time [s]")
 
 
 @dataclass(frozen=True)
@@ -150,6 +154,11 @@ def clean(log: Log, options: Cleaning) -> Samples:
     t = log.t
     steps = np.diff(t)
     dt = options.dt or float(np.median(steps))
+    if not dt > 0:
+        raise ConfigError(
+            f"{log.source}: the median time step is 0 (more than half the stamps repeat the one "
+            "before): expected time that advances at every sample, or pass --dt"
+        )
     irregular = np.abs(steps - dt).max() > 1e-3 * dt
     tau = log.tau
     if options.torque_shift:

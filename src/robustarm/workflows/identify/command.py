@@ -50,6 +50,13 @@ def start_model(robot: str, params: dict[str, float]) -> Model:
     current = getattr(model, "params", None)
     if current is None:
         raise ConfigError(f"--param: {robot} is a tree; it has no closed-form parameters")
+    known = sorted(f.name for f in dataclasses.fields(current))
+    unknown = sorted(set(params) - set(known))
+    if unknown:
+        raise ConfigError(
+            f"--param {unknown[0]}: {robot} has no such parameter (expected one of "
+            f"{', '.join(known)})"
+        )
     try:
         return dataclasses.replace(model, params=dataclasses.replace(current, **params))  # type: ignore[type-var]
     except (TypeError, ValueError) as exc:

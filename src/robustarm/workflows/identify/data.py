@@ -28,6 +28,7 @@ from robustarm.resources import InputError, check_npz, data_limit, read_text, re
 from robustarm.types import Array
 
 TimeUnit = Literal["s", "ms", "us", "ns", "sample"]
+MAX_MAGNITUDE = 1e12  # no logged value of an arm is larger (in SI units); 1e150 overflows W^T W
 _SECONDS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
 
 
@@ -181,6 +182,14 @@ def _checked(arrays: dict[str, Array], n: int, source: str) -> Log:
             row, col = bad[0]
             label = kind if kind == "t" else f"{kind}{col + 1}"
             raise ConfigError(f"{source}: {label} is not a finite number at row {row + 1}")
+    big = np.argwhere(np.abs(np.column_stack([a.reshape(t.size, -1) for a in arrays.values()]))
+                      > MAX_MAGNITUDE)  # fmt: skip
+    if big.size:
+        row = big[0][0]
+        raise ConfigError(
+            f"{source}: a value beyond {MAX_MAGNITUDE:.0e} at row {row + 1}: no arm's position, "
+            "velocity, torque or time is that large (expected SI units)"
+        )
     back = np.flatnonzero(np.diff(t) < 0)
     if back.size:
         k = back[0] + 1
@@ -190,6 +199,8 @@ def _checked(arrays: dict[str, Array], n: int, source: str) -> Log:
         )
     if t.size < 2:
         raise ConfigError(f"{source}: {t.size} samples; expected a trajectory")
+    if t[-1] <= t[0]:
+        raise ConfigError(f"{source}: every time stamp is {t[0]:g} s: expected time that advances")
     return Log(t, arrays["q"], arrays.get("dq"), arrays["tau"], source)
 
 

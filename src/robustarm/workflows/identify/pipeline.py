@@ -150,9 +150,16 @@ def identify(
             f"for {len(names)} parameters: too few samples to identify (after cleaning)"
         )
     W, y = stacked(reg, train, terms)
+    if not (np.all(np.isfinite(W)) and np.all(np.isfinite(y))):
+        raise ConfigError(
+            "the regressor of the cleaned data is not finite (values too large for the arm's "
+            "equations): expected SI units"
+        )
     base = base_by_qr(W)
     Wb = base.reduce(W)
     fit = least_squares(Wb, y, start.n, weighted=options.weighted)
+    if not np.all(np.isfinite(fit.value)):
+        raise ConfigError("the least-squares fit failed: its parameters are not finite")
     ols = fit if not options.weighted else least_squares(Wb, y, start.n, weighted=False)
     W_test, _ = stacked(reg, test, terms)
     n = start.n

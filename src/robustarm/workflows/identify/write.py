@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import json
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +24,7 @@ from robustarm import __version__
 from robustarm.config import load_table
 from robustarm.config.builders.robot import PAYLOAD_FIELD
 from robustarm.models.base import Model
+from robustarm.resources import json_text
 from robustarm.types import Array
 from robustarm.workflows.identify.pipeline import Identification, stacked
 from robustarm.workflows.identify.plots import save_validation_plot
@@ -202,9 +202,7 @@ def write_outputs(
         "campaign_file": campaign_file.name if campaign_file else None,
         "notes": list(dict.fromkeys(ident.train.notes + ident.test.notes)),
     }
-    (folder / "identification.json").write_text(
-        json.dumps(result, indent=2) + "\n", encoding="utf-8"
-    )
+    (folder / "identification.json").write_text(json_text(result, indent=2), encoding="utf-8")
     provenance = {
         "robustarm": __version__,
         "robot": robot,

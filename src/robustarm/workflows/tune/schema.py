@@ -65,6 +65,9 @@ from robustarm.workflows.tune.space import Parameter
 Sampler = Literal["tpe", "cmaes", "nsga2", "random"]
 
 
+MAX_COUNT = 1_000_000  # plants a trial, hold-out plants, trials
+
+
 @dataclass(frozen=True, kw_only=True)
 class _Settings:
     """The typed part of a tuning file (read by :func:`parse_section`)."""
@@ -88,8 +91,11 @@ class _Settings:
 
     def __post_init__(self) -> None:
         for key in ("samples", "holdout", "trials"):
-            if getattr(self, key) < 1:
-                raise ConfigError(f"{key} = {getattr(self, key)!r}: expected an integer >= 1")
+            if not 1 <= getattr(self, key) <= MAX_COUNT:
+                raise ConfigError(
+                    f"{key} = {getattr(self, key)!r}: expected an integer in 1..{MAX_COUNT:,} "
+                    "(a larger set of plants is a campaign's)"
+                )
         if self.seed < 0:
             raise ConfigError(f"seed = {self.seed!r}: expected an integer >= 0")
         if self.timeout is not None and not self.timeout > 0:

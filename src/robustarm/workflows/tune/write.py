@@ -17,7 +17,6 @@ temporary name and renamed, so a reader never sees half of one.
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 import sys
 from pathlib import Path
@@ -25,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 from robustarm.config import ExperimentConfig, dump_experiment, parse_experiment
 from robustarm.output.folders import write_marker
+from robustarm.resources import json_text
 from robustarm.workflows.campaign.overrides import apply
 from robustarm.workflows.tune.objective import plant_values
 from robustarm.workflows.tune.plants import evaluate
@@ -211,7 +211,7 @@ def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: in
         report["pareto"] = [
             {"trial": t.number, "values": t.values, "params": t.params} for t in front
         ]
-    _write(out / "tuning.json", json.dumps(report, indent=1) + "\n")
+    _write(out / "tuning.json", json_text(report))
     _write(out / "tuning.toml", file.text)
     _write(out / "summary.md", _summary(tuning, report))
     o = file.objectives[0]
