@@ -111,3 +111,18 @@ def test_a_urdf_that_is_not_a_file_is_one_line(tmp_path: Path) -> None:
         from_urdf("/dev/zero")
     with pytest.raises(RobotDescriptionError, match="a folder, expected a file"):
         from_urdf(tmp_path)
+
+
+def test_what_urdfdom_says_in_one_generic_line_is_named() -> None:
+    """An orphan link, a NaN origin, a mass of 1e300 (blamed on 'joint moves no mass')."""
+    orphan = _urdf(GOOD, GOOD).replace("</robot>", '<link name="stray"/></robot>')
+    with pytest.raises(
+        RobotDescriptionError, match=r"\['world', 'stray'\] are each attached by no"
+    ):
+        from_urdf(orphan)
+    nan = _urdf(GOOD, GOOD).replace('<origin xyz="0 0 0.1"/>', '<origin xyz="nan 0 0.1"/>')
+    with pytest.raises(RobotDescriptionError, match=r"joint 'j1': origin xyz = 'nan 0 0.1'"):
+        from_urdf(nan)
+    heavy = _urdf(GOOD, GOOD).replace('<mass value="2.0"/>', '<mass value="1e300"/>')
+    with pytest.raises(RobotDescriptionError, match=r"link 'l1': mass = 1e\+300 kg.*beyond any"):
+        from_urdf(heavy)

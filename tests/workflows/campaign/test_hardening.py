@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pyarrow.parquet as pq
 import pytest
@@ -137,13 +139,48 @@ def test_a_campaign_too_large_for_memory_is_refused_when_read(tmp_path, monkeypa
 
 def test_the_connection_check_answers_a_refused_address_itself() -> None:
     """Nothing listens on a port just closed: the check says so from its own TCP connect,
-    without Dask's client (which retries a refused connection until its timeout); a port where
-    something listens is left to Dask."""
+    without Dask's client (which retries a refused connection until its timeout)."""
     import socket
 
     listener = socket.create_server(("127.0.0.1", 0))
     port = listener.getsockname()[1]
-    DaskExecutor(f"tcp://127.0.0.1:{port}")._refused_at_once()  # listening: no error here
     listener.close()
     with pytest.raises(ConfigError, match=rf"--cluster tcp://127.0.0.1:{port}: cannot connect"):
-        DaskExecutor(f"tcp://127.0.0.1:{port}")._refused_at_once()
+        DaskExecutor(f"tcp://127.0.0.1:{port}")._probe()
+
+
+def _serve(reply: bytes | None) -> tuple[int, Any]:
+    """A TCP server on a free port that accepts once and sends ``reply`` (None: nothing)."""
+    import socket
+    import threading
+
+    listener = socket.create_server(("127.0.0.1", 0))
+
+    def answer() -> None:
+        connection, _ = listener.accept()
+        with connection, contextlib.suppress(OSError):  # the probe may hang up first
+            if reply is not None:
+                connection.sendall(reply)
+            connection.recv(1)  # hold the line open until the other side closes
+
+    threading.Thread(target=answer, daemon=True).start()
+    return listener.getsockname()[1], listener
+
+
+def test_a_service_that_is_not_a_scheduler_is_refused_before_dask_reads_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """An HTTP server's reply read as a frame length asked for 3.07 EiB; a silent server hung
+    forever. The probe reads at most 8 bytes, with a timeout."""
+    from robustarm.workflows.campaign import executors
+
+    monkeypatch.setattr(executors, "HANDSHAKE_TIMEOUT", 0.5)
+    port, listener = _serve(b"HTTP/1.1 400 Bad Request\r\n\r\n")
+    with listener, pytest.raises(ConfigError, match="not as a Dask scheduler does"):
+        DaskExecutor(f"tcp://127.0.0.1:{port}")._probe()
+    port, listener = _serve(None)
+    with listener, pytest.raises(ConfigError, match=r"sent no Dask handshake within 0\.5 s"):
+        DaskExecutor(f"tcp://127.0.0.1:{port}")._probe()
+    port, listener = _serve((58).to_bytes(8, "little") + b"\x01" + b"\0" * 7)  # as Dask does
+    with listener:
+        DaskExecutor(f"tcp://127.0.0.1:{port}")._probe()  # no error: left to Dask

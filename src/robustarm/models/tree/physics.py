@@ -109,6 +109,7 @@ def check_urdf_source(
             f"and {MAX_LINKS} robustarm models (arms have 6-10 joints, humanoids about 40)"
         )
     try:
+        check_urdf_structure(root)
         problems = check_urdf_inertials(root)
     except RobotDescriptionError as error:
         raise RobotDescriptionError(f"{origin}: {error}") from None
@@ -129,6 +130,43 @@ def check_urdf_source(
     if problems and inconsistent == "balance":
         xml = ET.tostring(root, encoding="unicode")
     return CheckedUrdf(origin, xml)
+
+
+MAX_MASS = (
+    1e6  # kg: no link of an arm is heavier (1e300 made B(q) overflow and was blamed on a joint)
+)
+MAX_INERTIA = 1e9  # kg·m²
+
+
+def check_urdf_structure(root: ET.Element) -> None:
+    """RobotDescriptionError for what urdfdom reports with one generic line: a link no joint
+    attaches (a URDF is one tree from one root link), a joint origin that is not finite."""
+    links = [link.get("name", "") for link in root.iter("link")]
+    children = set()
+    for joint in root.iter("joint"):
+        name = joint.get("name", "?")
+        child = joint.find("child")
+        if child is not None:
+            children.add(child.get("link", ""))
+        origin = joint.find("origin")
+        for key in ("xyz", "rpy"):
+            text = origin.get(key) if origin is not None else None
+            if text is None:
+                continue
+            try:
+                values = [float(v) for v in text.split()]
+            except ValueError:
+                values = [math.nan]
+            if len(values) != 3 or not all(math.isfinite(v) for v in values):
+                raise RobotDescriptionError(
+                    f"joint {name!r}: origin {key} = {text!r}: expected three finite numbers"
+                )
+    roots = [name for name in links if name not in children]
+    if len(roots) > 1:
+        raise RobotDescriptionError(
+            f"links {roots[:3]} are each attached by no joint: a URDF is one tree from one root "
+            "link (attach the others with a joint, fixed if they do not move)"
+        )
 
 
 def welded_links(root: ET.Element) -> set[str]:
@@ -168,6 +206,11 @@ def check_urdf_inertials(root: ET.Element) -> list[tuple[str, str]]:
         if inertial is None or name in welded:
             continue  # a massless frame, or a body that changes no torque
         mass, inertia = _inertial(name, inertial)
+        if mass > MAX_MASS or np.abs(inertia).max() > MAX_INERTIA:
+            raise RobotDescriptionError(
+                f"link {name!r}: mass = {mass:g} kg, inertia up to {np.abs(inertia).max():g} "
+                f"kg·m²: beyond any arm's link (at most {MAX_MASS:g} kg, {MAX_INERTIA:g} kg·m²)"
+            )
         if mass < 0:
             raise RobotDescriptionError(
                 f"link {name!r}: mass = {mass:g}: expected a mass >= 0 [kg]"

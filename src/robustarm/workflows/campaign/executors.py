@@ -74,6 +74,8 @@ def describe_error(exc: BaseException) -> str:
 
 
 CHECK_TIMEOUT = 10.0  # [s] for the connection check before a campaign starts
+HANDSHAKE_TIMEOUT = 5.0  # [s] for a scheduler's first bytes (it speaks first, at once)
+MAX_HANDSHAKE = 2**26  # bytes: a scheduler's handshake message is a few hundred
 PARENT_POLL = 0.5  # [s] how often a worker checks that the campaign that started it is alive
 
 
@@ -229,22 +231,49 @@ class DaskExecutor:
         """Connect once and close: a campaign checks its cluster before it creates anything
         (a scheduler that is up answers at once; Dask retries a refused connection until the
         timeout, so the check waits 10 s at most)."""
-        self._refused_at_once()
+        self._probe()
         self._client(min(self.timeout, CHECK_TIMEOUT)).close()
 
-    def _refused_at_once(self) -> None:
-        """A TCP address where nothing listens is refused by the host at once: say so then,
-        rather than after Dask's retries (anything else is left to Dask's own connection)."""
+    def _probe(self) -> None:
+        """Look at the address before Dask does. Where nothing listens, the host refuses at
+        once: say so then, rather than after Dask's retries. Where something listens, a Dask
+        scheduler speaks first, a message whose first 8 bytes are its (small) length: a
+        service that says nothing (Dask would wait forever) or something else (an HTTP
+        server's 'HTTP/1.1' read as a length asked for 3 EiB) is refused before Dask reads
+        it. Unresolved or unreachable hosts, and tls/ucx, are left to Dask."""
         match = ADDRESS.fullmatch(self.address.strip())
-        if match is None or match.group("protocol") == "ucx":
+        if match is None or match.group("protocol") != "tcp":
             return
         host, port = match.group("host").strip("[]"), int(match.group("port"))
         try:
-            socket.create_connection((host, port), timeout=min(self.timeout, CHECK_TIMEOUT)).close()
+            connection = socket.create_connection(
+                (host, port), timeout=min(self.timeout, CHECK_TIMEOUT)
+            )
         except ConnectionRefusedError as exc:
             raise self._cannot_connect(exc) from None
         except OSError:
             return  # unresolved, unreachable or slow: Dask's connection says what it finds
+        with connection:
+            connection.settimeout(HANDSHAKE_TIMEOUT)
+            head = b""
+            try:
+                while len(head) < 8:
+                    more = connection.recv(8 - len(head))
+                    if not more:
+                        break
+                    head += more
+            except OSError:  # socket.timeout among them
+                pass
+        if len(head) < 8:
+            raise ConfigError(
+                f"--cluster {self.address}: something listens there but sent no Dask handshake "
+                f"within {HANDSHAKE_TIMEOUT:g} s; is it a Dask scheduler's address?"
+            )
+        if int.from_bytes(head, "little") > MAX_HANDSHAKE:
+            raise ConfigError(
+                f"--cluster {self.address}: answered {head!r}, not as a Dask scheduler does; "
+                "is it a Dask scheduler's address (not its dashboard's)?"
+            )
 
     def run(
         self,

@@ -18,6 +18,7 @@ A trial whose design is not a valid experiment (outside a law's domain) is faile
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import socket
@@ -258,10 +259,20 @@ def run_trials(
             outcome: Outcome = evaluate(params)
         except ConfigError as exc:
             outcome = str(exc)
+        except KeyboardInterrupt:
+            # Ctrl-C mid-trial: the trial is FAILed, not left RUNNING, where it would hold one
+            # trial of the budget until its heartbeat went stale. The interrupt goes on.
+            with contextlib.suppress(Exception):
+                study.tell(trial, state=_trial_state().FAIL)
+            raise
         tell(study, trial, outcome, cma=cma)
         ran += 1
         on_trial(study)
     return ran
+
+
+def _trial_state() -> Any:
+    return import_optuna().trial.TrialState
 
 
 def feasible(trial: optuna.trial.FrozenTrial) -> bool:
