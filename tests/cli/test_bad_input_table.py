@@ -92,6 +92,10 @@ CASES: dict[str, Case] = {
                                      "a device"),
     "campaign summary: not a campaign": lambda t: (["campaign", "summary", str(t)],
                                                    "not a campaign folder"),
+    "campaign summary: a manifest that is a list": lambda t: (
+        ["campaign", "summary", str(_manifest(t, "[]"))], "format 'list', expected 1"),
+    "campaign summary: a manifest without its campaign": lambda t: (
+        ["campaign", "summary", str(_manifest(t, '{"format": 1}'))], "no campaign in it"),
     "report: not a folder": lambda t: (["report", str(_empty(t, "x.txt"))], "not a folder"),
     "animate: not a run": lambda t: (["animate", str(t), "--out", str(t / "a.gif")], ""),
     "identify: not UTF-8": lambda t: (["identify", str(_latin(t)), "--robot", "two_link",
@@ -125,6 +129,8 @@ CASES: dict[str, Case] = {
                                         str(t / OUT)], "--period = inf"),
     "excite: --out a folder": lambda t: (["excite", "two_link", "--out", str(t)],
                                          "is a folder"),
+    "excite: --out a file of the user's": lambda t: (["excite", "two_link", "--out",
+                                                      str(_notes(t))], "not written by robustarm"),
     "tune: a device": lambda t: (["tune", "/dev/zero", "--out", str(t / OUT)], "a device"),
     "tune: a study that is not robustarm's": lambda t: (
         ["tune", "two_link_30pct", "--resume", "--trials", "1", "--out",
@@ -135,6 +141,18 @@ CASES: dict[str, Case] = {
     "bench: unknown case": lambda t: (["bench", "--only", "nosuch", "--out", str(t / OUT)],
                                       "nosuch"),
 }  # fmt: skip
+
+
+def _notes(tmp: Path) -> Path:
+    (tmp / "notes.txt").write_text("my notes", encoding="utf-8")
+    return tmp / "notes.txt"
+
+
+def _manifest(tmp: Path, text: str) -> Path:
+    folder = tmp / "camp"
+    folder.mkdir()
+    (folder / "campaign.json").write_text(text, encoding="utf-8")
+    return folder
 
 
 def _latin(tmp: Path) -> Path:
@@ -171,3 +189,18 @@ def test_bad_input_is_one_line_exit_2_nothing_written(
     assert words in lines[0], (case, lines[0])
     assert not (tmp_path / OUT).exists()
     assert _snapshot(tmp_path) == before  # nothing of the user's changed, nothing added
+
+
+def test_a_full_disk_is_one_line_and_leaves_no_folder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import errno
+
+    def full(path: object, *args: object, **kwargs: object) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(np, "savez_compressed", full)  # the run's series.npz
+    assert main([*RUN, "--out", str(tmp_path / OUT)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("robustarm run: error: ") and err.endswith("No space left on device")
+    assert list(tmp_path.iterdir()) == []  # no folder, no temporary beside it

@@ -90,7 +90,10 @@ def _draw_in_two(jobs: list[Job]) -> None:
         try:
             _draw(jobs[1::2])
         except BaseException:
-            traceback.print_exc()
+            # A folder that is gone was given up by the command (Ctrl-C landed while the jobs
+            # were being handed over): nothing to say. Anything else is an error to show.
+            if all(job[2].parent.exists() for job in jobs):
+                traceback.print_exc()
             status = 1
         os._exit(status)
     try:

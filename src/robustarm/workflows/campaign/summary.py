@@ -92,14 +92,16 @@ def summarize(
         f"late error = max over joints of the late-window RMS error, success: ≤ {tol:g} rad\n"
         + format_stats(stats, tol)
     )
-    out = folder / "summary"
-    out.mkdir(exist_ok=True)
-    (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
-    files = [out / "summary.txt"]
-    if done:
-        files += write_plots(out, table, campaign, tol)
-        if resimulate_worst:
-            files += _worst(out, table, campaign, late_errors(table))
+    final = folder / "summary"
+    # Whole or not there: a full disk or a Ctrl-C leaves the previous summary as it was.
+    with atomic_folder(final, kind="campaign summary") as out:
+        (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
+        written = [out / "summary.txt"]
+        if done:
+            written += write_plots(out, table, campaign, tol)
+            if resimulate_worst:
+                written += _worst(out, table, campaign, late_errors(table))
+    files = [final / path.relative_to(out) for path in written]
     return CampaignSummary(text, tuple(stats), tuple(files))
 
 
