@@ -184,3 +184,28 @@ def test_a_service_that_is_not_a_scheduler_is_refused_before_dask_reads_it(
     port, listener = _serve((58).to_bytes(8, "little") + b"\x01" + b"\0" * 7)  # as Dask does
     with listener:
         DaskExecutor(f"tcp://127.0.0.1:{port}")._probe()  # no error: left to Dask
+
+
+def test_a_part_whose_run_column_reads_but_whose_data_does_not_is_set_aside(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Such a part was counted as done (only its run column was read) and broke every later
+    table and --resume with the same traceback; parts are now read whole."""
+    import numpy as np
+    import pyarrow as pa
+
+    from robustarm.workflows.campaign.storage import done_runs
+
+    (tmp_path / PARTS).mkdir()
+    part = tmp_path / PARTS / "part-00000000-00009999.parquet"
+    table = pa.table({"run": np.arange(10_000), "late_rms_error": np.random.rand(10_000)})
+    pq.write_table(table, part, compression="gzip", use_dictionary=False)
+    column = pq.ParquetFile(part).metadata.row_group(0).column(1)
+    data = bytearray(part.read_bytes())
+    middle = column.data_page_offset + column.total_compressed_size // 2
+    data[middle : middle + 16] = bytes(b ^ 0xFF for b in data[middle : middle + 16])
+    part.write_bytes(bytes(data))
+    assert pq.read_table(part, columns=["run"]).num_rows == 10_000  # the run column still reads
+    assert done_runs(tmp_path) == set()
+    assert (part.parent / (part.name + CORRUPT_SUFFIX)).exists()
+    assert "is unreadable" in capsys.readouterr().err
