@@ -62,4 +62,20 @@ def test_identify_the_gen3_from_its_urdf_as_shipped(
     # every plant of the uncertainty region is a physical arm: B(q) > 0 at the logged states
     bounds = report["uncertainty"]
     assert bounds["region"] == "physical" and bounds["impossible"] == 0 and bounds["plants"] > 0
-    assert "eq. 3.30 fails" in capsys.readouterr().out  # α ≥ 1 on this data: said, not hidden
+    printed = capsys.readouterr().out
+    assert "eq. 3.30 fails" in printed  # α ≥ 1 on this data: said, not hidden
+    # joint 7's sensor reads 0 in every file: found and said, not fitted
+    assert report["dead_channels"] == [7] and "joint 7's torque channel is dead" in printed
+    assert held["identified"]["rms_residual"][6] is None
+
+
+def test_a_log_whose_torque_columns_are_all_zero_is_one_line(tmp_path: Path) -> None:
+    """Trajectory1.csv's Torque columns are all 0 (its TorqueCur columns carry the torque)."""
+    from robustarm.models.tree.build import from_urdf
+    from robustarm.workflows.identify import identify
+
+    log = read_log(GEN3 / "Trajectory1.csv", 7, read_columns(COLUMNS))
+    with pytest.warns(UserWarning):
+        start = from_urdf(GEN3 / "gen3.urdf", inconsistent="warn")
+    with pytest.raises(ConfigError, match=r"every torque column reads 0.*TorqueCur\{i\}"):
+        identify([log], start)

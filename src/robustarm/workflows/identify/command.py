@@ -83,6 +83,11 @@ def resolve_base(robot: str, base: str | None) -> Path | None:
 def summary(ident: Identification, bounds: Uncertainty | None, seconds: float) -> list[str]:
     """What was done and found, as ``robustarm identify`` prints it."""
     lines = list(dict.fromkeys(ident.train.notes + ident.test.notes))
+    for i in ident.dead:
+        lines.append(
+            f"joint {i + 1}'s torque channel is dead (it reads almost 0 in every log): left out "
+            "of the fit, so what only its torque shows is not identified (its figures: nan)"
+        )
     lines += [
         f"{ident.train.t.size} samples for the estimate, {ident.test.t.size} held out; "
         f"{len(ident.names)} standard parameters, {ident.base.rank} base parameters; "
@@ -95,7 +100,7 @@ def summary(ident: Identification, bounds: Uncertainty | None, seconds: float) -
         lines.append(f"{text:<60s} {v:12.6g} {s:10.3g}")
     lines += [
         "",
-        "noise std per joint (WLS weights): " + np.array2string(ident.fit.sigma, precision=4),
+        "noise std per joint (WLS weights): " + np.array2string(ident.noise_std, precision=4),
     ]
     lines += ["", "held-out torque, RMS of τ_measured − τ_predicted [N·m] (relative to RMS τ):"]
     for label, r in ident.validation.items():

@@ -22,7 +22,7 @@ from robustarm.models.regressors import (
     friction_values,
     model_regressor,
 )
-from robustarm.types import Array
+from robustarm.types import Array, Mask
 from robustarm.workflows.identify.blas import one_blas_thread
 from robustarm.workflows.identify.clean import Cleaning, Samples, clean, stack
 from robustarm.workflows.identify.data import Log
@@ -60,18 +60,45 @@ class Residuals:
     rms_residual_all: float
 
     @classmethod
-    def of(cls, measured: Array, predicted: Array) -> Residuals:
+    def of(cls, measured: Array, predicted: Array, live: Mask | None = None) -> Residuals:
+        """live : (n,) the joints whose torque channel is read (a dead one's figures: NaN,
+        and it is left out of the RMS over every joint)."""
         r = measured - predicted
         rms = np.sqrt(np.mean(r**2, axis=0))
         scale = np.sqrt(np.mean(measured**2, axis=0))
-        return cls(rms, rms / np.where(scale > 0, scale, 1.0), float(np.sqrt(np.mean(r**2))))
+        relative = rms / np.where(scale > 0, scale, 1.0)
+        if live is None:
+            live = np.ones(rms.size, dtype=bool)
+        rms, relative = np.where(live, rms, np.nan), np.where(live, relative, np.nan)
+        return cls(rms, relative, float(np.sqrt(np.mean(r[:, live] ** 2))))
 
     def as_dict(self) -> dict[str, Any]:
+        """As JSON: a dead channel's figures are null."""
         return {
-            "rms_residual": self.rms_residual.tolist(),
-            "relative_rms": self.relative_rms.tolist(),
+            "rms_residual": [None if np.isnan(v) else float(v) for v in self.rms_residual],
+            "relative_rms": [None if np.isnan(v) else float(v) for v in self.relative_rms],
             "rms_residual_all": self.rms_residual_all,
         }
+
+
+DEAD_FRACTION = 0.01
+"""A joint's torque channel is dead where its peak |τ| over the logs is below this fraction of
+the median of every joint's peak (a sensor that reads 0: the Gen3's joint 7, at most 0.007 N·m
+against several N·m on the others)."""
+
+
+def dead_channels(logs: list[Log]) -> Mask:
+    """(n,) True for the joints whose torque channel reads (almost) nothing in every log;
+    ConfigError where every channel does (a log whose torque columns are all 0)."""
+    peaks = np.max([np.abs(log.tau).max(axis=0) for log in logs], axis=0)
+    median = float(np.median(peaks))
+    if not median > 0:
+        raise ConfigError(
+            f"{logs[0].source}: every torque column reads 0 (peak |τ| {peaks.max():.3g} N·m): "
+            "nothing to fit; a log with another torque (e.g. from the motor currents) names it "
+            "in the [log] table of --columns, tau = 'TorqueCur{i}'"
+        )
+    return np.asarray(peaks < DEAD_FRACTION * median)
 
 
 @dataclass(frozen=True)
@@ -100,6 +127,14 @@ class Identification:
     train: Samples
     test: Samples
     validation: dict[str, Residuals]
+    dead: tuple[int, ...] = ()  # joints (0-based) whose torque channel was dead: not fitted
+
+    @property
+    def noise_std(self) -> Array:
+        """(n,) the per-joint noise std of the fit [N·m] (NaN for a dead channel's joint)."""
+        full = np.full(self.start.n, np.nan)
+        full[[i for i in range(self.start.n) if i not in self.dead]] = self.fit.sigma
+        return full
 
     @property
     def base_names(self) -> list[str]:
@@ -149,7 +184,13 @@ def identify(
             f"{train.t.size} samples × {start.n} joints give {train.t.size * start.n} equations "
             f"for {len(names)} parameters: too few samples to identify (after cleaning)"
         )
+    dead = dead_channels([*logs, *(validate or [])])
+    live = np.logical_not(dead)
     W, y = stacked(reg, train, terms)
+    # A dead channel's equations are left out (not fitted to a sensor that reads 0): the rows
+    # of the live joints only, sample-major as before.
+    rows = np.tile(live, train.t.size)
+    W, y = W[rows], y[rows]
     if not (np.all(np.isfinite(W)) and np.all(np.isfinite(y))):
         raise ConfigError(
             "the regressor of the cleaned data is not finite (values too large for the arm's "
@@ -157,16 +198,19 @@ def identify(
         )
     base = base_by_qr(W)
     Wb = base.reduce(W)
-    fit = least_squares(Wb, y, start.n, weighted=options.weighted)
+    n_live = int(live.sum())
+    fit = least_squares(Wb, y, n_live, weighted=options.weighted)
     if not np.all(np.isfinite(fit.value)):
         raise ConfigError("the least-squares fit failed: its parameters are not finite")
-    ols = fit if not options.weighted else least_squares(Wb, y, start.n, weighted=False)
+    ols = fit if not options.weighted else least_squares(Wb, y, n_live, weighted=False)
     W_test, _ = stacked(reg, test, terms)
     n = start.n
     measured = test.tau
     validation = {
-        "identified": Residuals.of(measured, (base.reduce(W_test) @ fit.value).reshape(-1, n)),
-        "start": Residuals.of(measured, (W_test @ pi_start).reshape(-1, n)),
+        "identified": Residuals.of(
+            measured, (base.reduce(W_test) @ fit.value).reshape(-1, n), live
+        ),
+        "start": Residuals.of(measured, (W_test @ pi_start).reshape(-1, n), live),
     }
     param = parametrisation(start, terms) if options.physical else None
     physical = theta = cov = None
@@ -175,8 +219,8 @@ def identify(
         theta, cov = physical_fit(W, y, weights, param)
         physical = param.model(theta)
         predicted = (W_test @ param.pi(theta)).reshape(-1, n)
-        validation["physical"] = Residuals.of(measured, predicted)
+        validation["physical"] = Residuals.of(measured, predicted, live)
     return Identification(
         start, terms, names, pi_start, base, fit, ols, physical, param, theta, cov, train, test,
-        validation,
+        validation, tuple(int(i) for i in np.flatnonzero(dead)),
     )  # fmt: skip

@@ -150,7 +150,7 @@ def uncertainty(
     alpha = float(np.linalg.norm(residual, ord=2, axis=(-2, -1)).max())
     n_tilde = np.einsum("sir,pr->psi", n_cols, pi_model - pis[possible])
     Phi = float(np.linalg.norm(n_tilde, axis=-1).max())
-    Phi_residual = float(np.linalg.norm(ident.validation["identified"].rms_residual))
+    Phi_residual = float(np.linalg.norm(np.nan_to_num(ident.validation["identified"].rms_residual)))
     Q_M = float(np.linalg.norm(data.ddq, axis=-1).max())
     rho0, rho1 = bound_rho(alpha, Q_M, B_M, Phi + Phi_residual, K_norm)
     kept = int(possible[1:].sum())  # the centre is not a boundary plant

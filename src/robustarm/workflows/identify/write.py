@@ -194,7 +194,8 @@ def write_outputs(
                 zip(ident.base_names, ident.fit.value, ident.fit.std, strict=True)
             )
         ],
-        "noise_std": _floats(ident.fit.sigma),
+        "noise_std": _floats(ident.noise_std),
+        "dead_channels": [i + 1 for i in ident.dead],
         "validation": {k: v.as_dict() for k, v in ident.validation.items()},
         "uncertainty": bounds.as_dict() if bounds is not None else None,
         # Relative to DIR (the folder is written under a temporary name, then renamed).
