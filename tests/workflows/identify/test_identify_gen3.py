@@ -67,6 +67,27 @@ def test_identify_the_gen3_from_its_urdf_as_shipped(
     # joint 7's sensor reads 0 in every file: found and said, not fitted
     assert report["dead_channels"] == [7] and "joint 7's torque channel is dead" in printed
     assert held["identified"]["rms_residual"][6] is None
+    # a URDF robot gets an experiment and a campaign (a generated base), and every campaign
+    # plant is a physical arm: each URDF builds under the strict rules (no inconsistent link)
+    # and its B(q) is positive definite at the logged states
+    assert (out / "experiment.toml").is_file() and (out / "campaign.toml").is_file()
+    from robustarm.models.tree.build import from_urdf
+
+    log = read_log(GEN3 / "RecordTrajectory_quadratic.csv", 7, read_columns(COLUMNS))
+    states = log.q[:: len(log.q) // 50]
+    plants = sorted((out / "plants").glob("*.urdf"))
+    assert len(plants) >= 8
+    for path in plants:
+        plant = from_urdf(path)  # refuses a link no rigid body has
+        B = plant.mass_matrix(states)
+        assert np.linalg.eigvalsh(B).min() > 0, path.name
+    # and the campaign over those plants runs (the default design does not hold over them:
+    # late errors of 0.07-0.64 rad on 2026-12-20, the uncertainty of weak excitation)
+    assert main(["campaign", str(out / "campaign.toml"), "--out", str(tmp_path / "camp")]) == 0
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(tmp_path / "camp" / "results.parquet")
+    assert table.num_rows == len(plants) and not any(table.column("diverged").to_pylist())
 
 
 def test_a_log_whose_torque_columns_are_all_zero_is_one_line(tmp_path: Path) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import time
 from pathlib import Path
@@ -63,9 +64,14 @@ def start_model(robot: str, params: dict[str, float]) -> Model:
         raise ConfigError(f"--param: {exc}") from None
 
 
-def _gain_norm(base: Path) -> float:
+def _gain_norm(base: Path | dict[str, Any]) -> float:
     """‖[K_P K_D]‖₂ of the base experiment's controller (0 if it has no such gains)."""
-    controller: Any = load_experiment(base).controller
+    from robustarm.config.files import parse_experiment
+
+    config = (
+        load_experiment(base) if isinstance(base, Path) else parse_experiment(copy.deepcopy(base))
+    )
+    controller: Any = config.controller
     if not hasattr(controller, "Kp") or not isinstance(controller.Kp, tuple):
         return 0.0
     Kp, Kd = (np.asarray(k, dtype=float) for k in (controller.Kp, controller.Kd))
@@ -127,7 +133,7 @@ def run_identify(
     """The whole command; returns the text it prints. ConfigError on bad input (nothing written).
     columns : a TOML file whose [log] table maps the logs' columns (LogColumns)."""
     from robustarm.output.folders import atomic_folder, check_replaceable
-    from robustarm.workflows.identify.write import write_outputs
+    from robustarm.workflows.identify.write import generated_base, write_outputs
 
     check_replaceable(out, kind="identify")
     start = start_model(robot, params or {})
@@ -137,7 +143,10 @@ def run_identify(
     logs = [read_log(p, start.n, mapping) for p in data]
     held = [read_log(p, start.n, mapping) for p in validate or []]
     ident = identify(logs, start, options, validate=held or None)
-    K_norm = _gain_norm(base_path) if base_path is not None else 0.0
+    base_table: Path | dict[str, Any] | None = base_path
+    if base_path is None and robot.lower().endswith(".urdf"):
+        base_table = generated_base(ident)  # a URDF robot has no bundled experiment
+    K_norm = _gain_norm(base_table) if base_table is not None else 0.0
     bounds = uncertainty(ident, K_norm=K_norm)
     seconds = time.perf_counter() - started
     choices = {
@@ -154,8 +163,11 @@ def run_identify(
         write_outputs(
             folder, ident, robot=Path(robot).stem if robot.endswith(".urdf") else robot,
             data=data, validate=validate or [], choices=choices, bounds=bounds,
-            base=base_path if ident.physical is not None else None,
+            base=base_table if ident.physical is not None else None,
         )  # fmt: skip
     lines = summary(ident, bounds, seconds)
-    lines += ["", f"wrote {out} (identification.json, model.toml, provenance.toml, plots)"]
+    written = ["identification.json", "model.toml", "provenance.toml", "plots"]
+    if base_table is not None and ident.physical is not None:
+        written[2:2] = ["experiment.toml", "campaign.toml"]
+    lines += ["", f"wrote {out} ({', '.join(written)})"]
     return "\n".join(lines)

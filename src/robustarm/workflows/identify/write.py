@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 from pathlib import Path
@@ -81,10 +82,52 @@ def _write_model(folder: Path, model: Model, name: str, stem: str = "model") -> 
     return path
 
 
-def experiment_table(base: Path, ident: Identification, robot: str) -> dict[str, Any]:
-    """The base experiment with the identified model as the controller's and the plant."""
+def generated_base(ident: Identification) -> dict[str, Any]:
+    """A base experiment for a robot that has no bundled one (a URDF): the robust law with
+    online ρ and a boundary layer, V̇ by difference (what a robot can compute, so the design
+    exports), K_P = 100, K_D = 20 per joint, tracking sinusoids around the logged data's mean
+    posture with amplitudes within half the range each joint covered (at most 0.2 rad), from
+    rest at that posture, 5 s."""
+    q = np.concatenate([ident.train.q, ident.test.q])
+    n = q.shape[1]
+    centre = q.mean(axis=0)
+    amplitude = np.clip(0.5 * (q.max(axis=0) - q.min(axis=0)), 0.02, 0.2)
+    return {
+        "name": "robust",
+        "notes": "robustarm identify's base for a robot with no bundled experiment: the robust "
+        "law with online rho (K = 100, epsilon = 0.05, V-dot by difference) tracking sinusoids "
+        "around the logged data's mean posture.",
+        "trajectory": {
+            "type": "sinusoid",
+            "offset": [round(float(v), 6) for v in centre],
+            "amplitude": [round(float(v), 6) for v in amplitude],
+            "omega": [round(1.0 + 0.2 * i, 6) for i in range(n)],
+            "phase": ["-pi/2"] * n,
+        },
+        "controller": {
+            "type": "robust",
+            "Kp": [100.0] * n,
+            "Kd": [20.0] * n,
+            "epsilon": 0.05,
+            "vdot_source": "difference",
+            "rho": {"type": "adaptive", "rate": 100.0, "rho0": 0.0},
+        },
+        "simulation": {
+            "t_final": 5.0,
+            "dt_control": 0.001,
+            "q0": [round(float(v), 6) for v in centre],
+            "dq0": [0.0] * n,
+        },
+    }
+
+
+def experiment_table(
+    base: Path | dict[str, Any], ident: Identification, robot: str
+) -> dict[str, Any]:
+    """The base experiment (a file, or a table such as :func:`generated_base`) with the
+    identified model as the controller's and the plant."""
     assert ident.physical is not None
-    table = load_table(base)
+    table = load_table(base) if isinstance(base, Path) else copy.deepcopy(base)
     model = ident.physical
     plant: dict[str, Any] = {"friction": _friction_table(model)}
     if _is_tree(model):
@@ -166,7 +209,7 @@ def write_outputs(
     validate: list[Path],
     choices: dict[str, Any],
     bounds: Uncertainty | None,
-    base: Path | None,
+    base: Path | dict[str, Any] | None,
 ) -> dict[str, Any]:
     """Write everything into ``folder`` (a fresh one); return identification.json's content."""
     model_file = campaign_file = None
