@@ -114,6 +114,9 @@ def test_run_then_summary(tmp_path) -> None:
     assert "percent=20, substeps=2" in out.stdout
     for name in ("success_vs_uncertainty.png", "heatmap_grid.png", "worst_error.png"):
         assert (tmp_path / "c" / "summary" / name).is_file(), name
+    # A summary written before output folders carried markers is replaced, not refused.
+    for marker in (tmp_path / "c" / "summary").rglob(".robustarm-output"):
+        marker.unlink()
     again = robustarm("campaign", "summary", str(tmp_path / "c"), "--tolerance", "10")
     assert again.returncode == 0, again.stderr
     assert "ok ≤10" in again.stdout and "100 %" in again.stdout

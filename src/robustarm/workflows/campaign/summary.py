@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa  # type: ignore[import-untyped]
 
-from robustarm.output.folders import atomic_folder
+from robustarm.output.folders import MARKER, atomic_folder, write_marker
 from robustarm.output.plots.workers import plotting
 from robustarm.workflows.campaign import storage
 from robustarm.workflows.campaign.resolved import Campaign
@@ -70,6 +70,21 @@ class CampaignSummary:
         return display.card(first, f"<pre>{html.escape(rest)}</pre>", *images)
 
 
+def _adopt_unmarked(summary: Path) -> None:
+    """A summary/ written before output folders carried markers holds only what the summary
+    writes (summary.txt, PNGs, worst_run/): mark those as robustarm's, so that a new summary
+    replaces them instead of refusing the folder. Anything else there leaves it foreign."""
+    if not summary.is_dir() or (summary / MARKER).exists():
+        return
+    names = [p.relative_to(summary).as_posix() for p in summary.rglob("*") if p.is_file()]
+    ours = all(
+        n == "summary.txt" or (n.endswith(".png") and "/" not in n) or n.startswith("worst_run/")
+        for n in names
+    )
+    if names and ours:
+        write_marker(summary, names, "campaign summary")
+
+
 def summarize(
     folder: Path, *, tolerance: float | None = None, resimulate_worst: bool = True
 ) -> CampaignSummary:
@@ -93,6 +108,7 @@ def summarize(
         + format_stats(stats, tol)
     )
     final = folder / "summary"
+    _adopt_unmarked(final)
     # Whole or not there: a full disk or a Ctrl-C leaves the previous summary as it was.
     with atomic_folder(final, kind="campaign summary") as out:
         (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
