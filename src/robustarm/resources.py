@@ -16,12 +16,15 @@ refusal is an :class:`InputError`, one line naming the file and what was expecte
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import math
 import os
 import re
 import stat
+from collections.abc import Iterator
 from pathlib import Path
+from typing import BinaryIO
 
 ENVIRONMENT = "ROBUSTARM_MEMORY_LIMIT"
 DEFAULT_FRACTION = 0.5
@@ -115,29 +118,50 @@ def regular_file(path: str | Path, *, what: str, limit: int = TEXT_LIMIT) -> Pat
     return path
 
 
+@contextlib.contextmanager
+def _opened(path: Path, what: str, *, follow: bool) -> Iterator[tuple[BinaryIO, int]]:
+    """The regular file ``path`` open for reading, and its size; InputError for anything else.
+    O_NONBLOCK: a FIFO (even one put in the file's place after a check) cannot block the open;
+    the type is then taken from the open file itself. follow=False: a link is not opened."""
+    flags = os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0)
+    try:
+        fd = os.open(path, flags if follow else flags | os.O_NOFOLLOW)
+    except FileNotFoundError:
+        raise InputError(f"{what} {path}: no such file") from None
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise InputError(f"{what} {path}: a symbolic link, not followed") from None
+        raise InputError(f"{what} {path}: cannot be read ({exc.strerror})") from None
+    with os.fdopen(fd, "rb") as f:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise InputError(f"{what} {path}: {_not_regular(info.st_mode)}, expected a file")
+        yield f, info.st_size
+
+
 def read_bytes(path: str | Path, *, what: str, limit: int = TEXT_LIMIT) -> bytes:
     """The content of the regular file ``path`` (see :func:`regular_file`); never more than
     ``limit`` bytes are read, even from a file that grows or is swapped while it is read."""
     path = regular_file(path, what=what, limit=limit)
-    try:
-        # O_NONBLOCK: a FIFO put in the file's place after the check cannot block the open
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
-    except OSError as exc:
-        raise InputError(f"{what} {path}: cannot be read ({exc.strerror})") from None
-    with os.fdopen(fd, "rb") as f:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise InputError(
-                f"{what} {path}: {_not_regular(os.fstat(fd).st_mode)}, expected a file"
-            )
+    with _opened(path, what, follow=True) as (f, _):
         try:
             data = f.read(limit + 1)
         except OSError as exc:
-            if exc.errno == errno.EISDIR:
-                raise InputError(f"{what} {path}: a folder, expected a file") from None
             raise InputError(f"{what} {path}: cannot be read ({exc.strerror})") from None
     if len(data) > limit:
         raise InputError(f"{what} {path}: over the {size_text(limit)} such a file may have")
     return data
+
+
+def read_head(path: str | Path, limit: int, *, what: str) -> tuple[bytes, int]:
+    """The first ``limit`` bytes of the regular file ``path`` and its whole size, for showing
+    part of a large file; a symbolic link is not followed (a folder someone sent may hold links
+    out of it). InputError for a link, a FIFO, a device, a folder or what cannot be read."""
+    with _opened(Path(path), what, follow=False) as (f, size):
+        try:
+            return f.read(limit), size
+        except OSError as exc:
+            raise InputError(f"{what} {path}: cannot be read ({exc.strerror})") from None
 
 
 def read_text(
@@ -237,6 +261,7 @@ __all__ = [
     "npz_sizes",
     "physical_memory",
     "read_bytes",
+    "read_head",
     "read_text",
     "regular_file",
     "size_text",

@@ -36,26 +36,19 @@ MARKER = ".robustarm-output"
 GENERATOR = "robustarm"  # the generator of every HTML page robustarm writes (a <meta> tag)
 
 
-def _marker(folder: Path) -> dict[str, object] | None:
+def _owner(folder: Path) -> tuple[str | None, set[str] | None]:
+    """What the marker of ``folder`` says: the command that wrote it (None for markers older
+    than kinds) and the files it lists (None where it cannot be read or lists none: then
+    nothing there is robustarm's)."""
     try:
         data = json.loads(read_text(folder / MARKER, what="robustarm's marker", limit=2**24))
     except (InputError, ValueError):
-        return None
-    return data if isinstance(data, dict) else None
-
-
-def _listed(folder: Path) -> set[str]:
-    """The files the marker of ``folder`` lists: none where it cannot be read or lists none."""
-    data = _marker(folder)
-    files = data.get("files") if data is not None else None
-    return {str(f) for f in files} if isinstance(files, list) else set()
-
-
-def _kind(folder: Path) -> str | None:
-    """The command the marker of ``folder`` names (None for markers older than kinds)."""
-    data = _marker(folder)
-    kind = data.get("command") if data is not None else None
-    return kind if isinstance(kind, str) else None
+        return None, None
+    if not isinstance(data, dict):
+        return None, None
+    kind, files = data.get("command"), data.get("files")
+    listed = {str(f) for f in files} if isinstance(files, list) else None
+    return (kind if isinstance(kind, str) else None), listed
 
 
 def _files(folder: Path) -> list[str]:
@@ -91,8 +84,9 @@ def foreign_files(folder: Path, kind: str | None = None) -> list[str]:
     them without a readable marker, or where another kind wrote the folder."""
     if not folder.is_dir():
         return []
-    theirs = _kind(folder)
-    listed = _listed(folder) if kind is None or theirs in (None, kind) else set()
+    theirs, listed = _owner(folder)
+    if listed is None or (kind is not None and theirs not in (None, kind)):
+        listed = set()
     return [f for f in _files(folder) if f not in listed]
 
 
@@ -126,7 +120,7 @@ def check_replaceable(target: Path, *, kind: str, force: bool = False) -> None:
             f"--out {target}: exists, is not empty and was not written by robustarm; "
             "choose a new folder (or pass --force to write into it, keeping its files)"
         )
-    theirs = _kind(target)
+    theirs, _ = _owner(target)
     if theirs is not None and theirs != kind:
         raise ConfigError(
             f"--out {target}: holds the output of robustarm {theirs}, which robustarm {kind} "
@@ -251,7 +245,9 @@ def claim_file(path: Path, *, force: bool = False, signature: str = "") -> None:
         raise ConfigError(f"{path}: is a folder; expected a file name")
     if force or not (path.exists() or path.is_symlink()):
         return
-    ours = path.name in _listed(path.parent) or (bool(signature) and _starts_with(path, signature))
+    ours = path.name in (_owner(path.parent)[1] or set()) or (
+        bool(signature) and _starts_with(path, signature)
+    )
     if not ours and not (path.suffix == ".html" and _is_our_page(path)):
         raise ConfigError(
             f"{path}: exists and was not written by robustarm; choose another name or pass --force"
@@ -261,9 +257,9 @@ def claim_file(path: Path, *, force: bool = False, signature: str = "") -> None:
 def record_file(path: Path) -> None:
     """Add ``path`` to its folder's marker, where the folder is robustarm's."""
     folder = Path(path).parent
-    data = _marker(folder)
-    if data is not None and isinstance(data.get("files"), list):
-        write_marker(folder, [*_listed(folder), Path(path).name], _kind(folder) or "robustarm")
+    kind, listed = _owner(folder)
+    if listed is not None:
+        write_marker(folder, [*listed, Path(path).name], kind or "robustarm")
 
 
 __all__ = [

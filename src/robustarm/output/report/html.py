@@ -14,13 +14,13 @@ import csv
 import html
 import io
 import os
-import stat
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+from robustarm import resources
 from robustarm.config import ConfigError
 from robustarm.output.folders import GENERATOR, claim_file, record_file
-from robustarm.resources import read_bytes
+from robustarm.resources import InputError, read_bytes
 
 # SVG is left out on purpose: it can carry scripts and external references.
 MEDIA_TYPES = {
@@ -111,15 +111,10 @@ def read_head(path: Path, limit: int) -> tuple[str, int] | None:
     replaced) and its size; None for a symbolic link, a FIFO, a device or what cannot be read:
     a report of a folder someone sent reads nothing from elsewhere and never blocks."""
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
-    except OSError:
+        data, size = resources.read_head(path, limit, what="report part")
+    except InputError:
         return None
-    with os.fdopen(fd, "rb") as f:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
-            return None
-        data = f.read(limit)
-    return data.decode("utf-8", errors="replace"), info.st_size
+    return data.decode("utf-8", errors="replace"), size
 
 
 def read_part(path: Path, limit: int = 16 * 2**20) -> str:
