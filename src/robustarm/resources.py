@@ -79,6 +79,13 @@ class InputError(ValueError):
     (an experiment file's key) is one."""
 
 
+class ConfigError(InputError):
+    """An experiment file or override is invalid; the message says where and what was expected.
+
+    Defined here, below every layer that raises it (the C generator refuses a design it cannot
+    write with it); :mod:`robustarm.config` re-exports it."""
+
+
 TEXT_LIMIT = 32 * 2**20
 """The largest text file read whole [bytes]: experiment, campaign, tuning and model files,
 URDFs, JSON manifests, Markdown. The largest of these shipped is under 1 MiB."""

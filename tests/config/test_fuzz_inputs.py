@@ -17,8 +17,8 @@ import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from robustarm.codegen.escape import comment_text, identifier, string_literal
 from robustarm.experiments import FOLDER
-from robustarm.export.escape import comment_text, identifier, string_literal
 from robustarm.models.tree.build import from_urdf
 from robustarm.resources import InputError
 from robustarm.workflows.identify.data import read_log

@@ -21,12 +21,12 @@ from xml.sax.saxutils import quoteattr
 import pytest
 
 from robustarm import __version__
+from robustarm.codegen.escape import comment_text, identifier, string_literal
+from robustarm.codegen.source import Library, Provenance
 from robustarm.config import load_experiment
 from robustarm.config.builders import build
 from robustarm.experiments import resolve_experiment
 from robustarm.export.command import controller_library
-from robustarm.export.escape import comment_text, identifier, string_literal
-from robustarm.export.source import Library, Provenance
 from tests.export.test_export import CASES
 
 needs_cc = pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")

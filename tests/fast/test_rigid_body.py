@@ -1,4 +1,5 @@
-"""The compiled rigid-body tree (robustarm.fast.rigid_body) against Pinocchio, and in the loop.
+"""The compiled rigid-body tree (robustarm.models.tree.recursions.rigid_body) against Pinocchio,
+and in the loop.
 
 Cross-checks: RNEA, CRBA, the bias C q̇ + g, g, ABA and the Coriolis matrix, compiled by numba
 from the packed tree, equal Pinocchio's own algorithms on the built-in trees (with a payload and
@@ -32,10 +33,10 @@ from robustarm.control.pd_plus import PDPlus  # noqa: E402
 from robustarm.fast import compiled, compiled_support, rigid_body  # noqa: E402
 from robustarm.fast.packed import TreePacked  # noqa: E402
 from robustarm.fast.packing import pack_model  # noqa: E402
-from robustarm.fast.tree_pack import pack_tree  # noqa: E402
 from robustarm.models.friction import Friction  # noqa: E402
 from robustarm.models.robots import load_robot  # noqa: E402
 from robustarm.models.tree.model import PinocchioModel  # noqa: E402
+from robustarm.models.tree.recursions.tree_pack import pack_tree  # noqa: E402
 from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy  # noqa: E402
 from robustarm.trajectories import Sinusoid  # noqa: E402
 

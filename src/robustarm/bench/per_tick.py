@@ -115,9 +115,9 @@ C_GOALS = {("two-link", EXPORTED[1]): 1.0, ("Panda", EXPORTED[1]): 10.0}
 def _exported_row(arm_name: str, name: str, controller: Any, traj: Any, calls: int) -> Row | None:
     """The exported C step's cost per tick (None where no C compiler is found)."""
     from robustarm import __version__
+    from robustarm.codegen.source import Provenance
     from robustarm.export.check import CompilerMissingError
     from robustarm.export.command import controller_library
-    from robustarm.export.source import Provenance
     from robustarm.export.timing import seconds_per_tick
 
     n = controller.model.n

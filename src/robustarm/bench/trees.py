@@ -6,7 +6,8 @@ Python loop of those calls only, on the states the run went through. Per sample 
 torque law makes one ``rnea`` on the controller's model; the robust law (online ρ, V̇ from the
 plant) one ``crba`` and one ``nonLinearEffects`` on the controller's model and one ``aba`` on the
 plant (the privileged q̈); each RK4 step makes four ``aba`` on the plant. The compiled loop makes
-the same calls to its own compiled recursions (:mod:`robustarm.fast.rigid_body`), so the ratio
+the same calls to its own compiled recursions (:mod:`robustarm.models.tree.recursions.rigid_body`),
+so the ratio
 compiled / calls is the cost of the whole loop against the cost of Pinocchio's calls alone.
 
 The Panda of the bundled experiments: a 1 kg payload on the plant that the controller's model
@@ -95,7 +96,7 @@ def _per_call(plant: Any, calls: int) -> list[tuple[str, float, float]]:
     import pinocchio as pin
 
     from robustarm.fast import compiled, rigid_body
-    from robustarm.fast.tree_pack import pack_tree
+    from robustarm.models.tree.recursions.tree_pack import pack_tree
 
     # The disk-cache key of these entry points: the files the recursions they call come from.
     stamp = compiled.fingerprint_of(

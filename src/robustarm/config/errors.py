@@ -2,12 +2,7 @@
 
 from __future__ import annotations
 
-from robustarm.resources import InputError
-
-
-class ConfigError(InputError):
-    """An experiment file or override is invalid; the message says where and what was expected."""
-
+from robustarm.resources import ConfigError as ConfigError  # defined below every layer
 
 SHOWN = 60  # characters of a value a message repeats: enough to recognise it, never a page
 

@@ -3,7 +3,7 @@ that runs the controller on logged inputs from a CSV file."""
 
 from __future__ import annotations
 
-from robustarm.export.source import Library
+from robustarm.codegen.source import Library
 
 CFLAGS = ("-Wall", "-Wextra", "-Werror", "-std=c99", "-O2")
 """The flags the library must compile under without a warning (``--check`` and the tests)."""

@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from robustarm.codegen.source import Library
 from robustarm.config.builders import Experiment
 from robustarm.control.base import logged_signals
 from robustarm.export.build_files import CFLAGS
-from robustarm.export.source import Library
 from robustarm.simulate import run_simulation
 from robustarm.trajectories import Reference
 from robustarm.types import Array

@@ -11,13 +11,13 @@ import datetime
 from pathlib import Path
 from typing import Any
 
+from robustarm.codegen.families import model_code
+from robustarm.codegen.laws import law_code, refuse_privileged
+from robustarm.codegen.source import Library, Provenance, c_prefix, library
 from robustarm.config import ConfigError, ExperimentConfig
 from robustarm.config.builders import Experiment, build
 from robustarm.control import RobustInverseDynamics, SlotineLi
 from robustarm.export.build_files import cmakelists, main_c, makefile
-from robustarm.export.families import model_code
-from robustarm.export.laws import law_code, refuse_privileged
-from robustarm.export.source import Library, Provenance, c_prefix, library
 from robustarm.output.folders import atomic_folder, check_replaceable
 
 LOGGED_INPUTS = "logged_inputs.csv"  # written by --check: the inputs the checked C loop read

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
+from robustarm.codegen.model_c import c_array
+from robustarm.codegen.source import Library
 from robustarm.export.build_files import CFLAGS
 from robustarm.export.check import compiler
-from robustarm.export.model_c import c_array
-from robustarm.export.source import Library
 from robustarm.types import Array
 
 

@@ -6,7 +6,8 @@ Importing this module imports numba and registers with it every function marked 
 (``register_jitable``), each primitive from its loop, and each boundary is given an
 implementation chosen *when it is typed* by the class of the packed object it receives: a
 :class:`~robustarm.fast.packed.TwoLinkPacked` model gets the two-link arithmetic, a
-:class:`~robustarm.fast.packed.TreePacked` the recursions of :mod:`robustarm.fast.rigid_body`,
+:class:`~robustarm.fast.packed.TreePacked` the recursions of
+:mod:`robustarm.models.tree.recursions.rigid_body`,
 a packed ρ law or gain its own update. Registering compiles nothing: a loop compiled for one
 family and law (:mod:`robustarm.fast.loops`) types, and so compiles, only what it reaches.
 

@@ -34,8 +34,9 @@ class ScaraPacked(NamedTuple):
 
 
 class TreePacked(NamedTuple):
-    """A Pinocchio tree packed by :func:`robustarm.fast.tree_pack.pack_tree` (its recursions:
-    :mod:`robustarm.fast.rigid_body`), and its friction."""
+    """A Pinocchio tree packed by :func:`robustarm.models.tree.recursions.tree_pack.pack_tree` (its
+    recursions:
+    :mod:`robustarm.models.tree.recursions.rigid_body`), and its friction."""
 
     theta: Array
     fv: Array

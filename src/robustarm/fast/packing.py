@@ -3,7 +3,8 @@
 A plant and a controller are *supported* when every part has a packed form the compiled loop
 knows (:mod:`robustarm.fast.compiled`): closed-form models (:class:`~robustarm.models.TwoLinkArm`,
 :class:`~robustarm.models.closed_form.scara.ScaraArm`) and Pinocchio trees of revolute and prismatic
-joints (:class:`~robustarm.models.tree.model.PinocchioModel`, :mod:`robustarm.fast.rigid_body`)
+joints (:class:`~robustarm.models.tree.model.PinocchioModel`,
+:mod:`robustarm.models.tree.recursions.rigid_body`)
 with their friction, and the controllers
 :class:`~robustarm.control.ComputedTorque`,
 :class:`~robustarm.control.RobustInverseDynamics` (the three ρ laws with all their options, any
@@ -94,8 +95,8 @@ def pack_model(model: Model) -> PackedModel | str:
     elif type(model) is ScaraArm:
         family, theta = ScaraPacked, model.theta
     elif type(model).__name__ == "PinocchioModel":
-        from robustarm.fast.tree_pack import pack_tree
         from robustarm.models.tree.model import PinocchioModel
+        from robustarm.models.tree.recursions.tree_pack import pack_tree
 
         if type(model) is not PinocchioModel:
             return f"no compiled form of the model {type(model).__name__}"

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from robustarm.config import ConfigError
+from robustarm.codegen.laws.common import HELPERS, LawCode, Signal
+from robustarm.codegen.laws.computed_torque import computed_torque_code
+from robustarm.codegen.laws.pd import pd_gravity_code, pd_plus_code, pid_gravity_code
+from robustarm.codegen.laws.robust import refuse_privileged, robust_code
+from robustarm.codegen.laws.sliding import sliding_mode_code, slotine_li_code
 from robustarm.control import (
     ComputedTorque,
     PDGravity,
@@ -14,11 +18,7 @@ from robustarm.control import (
     SlotineLi,
 )
 from robustarm.control.pid import PIDGravity
-from robustarm.export.laws.common import HELPERS, LawCode, Signal
-from robustarm.export.laws.computed_torque import computed_torque_code
-from robustarm.export.laws.pd import pd_gravity_code, pd_plus_code, pid_gravity_code
-from robustarm.export.laws.robust import refuse_privileged, robust_code
-from robustarm.export.laws.sliding import sliding_mode_code, slotine_li_code
+from robustarm.resources import ConfigError
 
 __all__ = ["HELPERS", "LawCode", "Signal", "law_code", "refuse_privileged"]
 

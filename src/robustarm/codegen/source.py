@@ -18,9 +18,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from robustarm.export.escape import comment_text, identifier, string_literal
-from robustarm.export.laws import HELPERS, LawCode
-from robustarm.export.model_c import ModelCode
+from robustarm.codegen.escape import comment_text, identifier, string_literal
+from robustarm.codegen.laws import HELPERS, LawCode
+from robustarm.codegen.model_c import ModelCode
 
 
 @dataclass(frozen=True)

@@ -7,11 +7,11 @@ V̇ from the difference quotient (optionally low-passed), ρ from its law, w = �
 
 from __future__ import annotations
 
-from robustarm.config import ConfigError
+from robustarm.codegen.laws.common import LawCode, Signal, constant, describe
+from robustarm.codegen.model_c import c_number
 from robustarm.control.rho import AdaptiveRho, BoundRho, FixedRho
 from robustarm.control.robust import RobustInverseDynamics
-from robustarm.export.laws.common import LawCode, Signal, constant, describe
-from robustarm.export.model_c import c_number
+from robustarm.resources import ConfigError
 
 
 def refuse_privileged(controller: RobustInverseDynamics) -> None:

@@ -5,18 +5,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from robustarm.config import ConfigError
-from robustarm.control.gains import ConstantGain, NonlinearDerivativeGain, NonlinearProportionalGain
-from robustarm.control.pd_gravity import PDGravity
-from robustarm.control.pd_plus import PDPlus
-from robustarm.control.pid import PIDGravity
-from robustarm.export.laws.common import (
+from robustarm.codegen.laws.common import (
     TRACKING_ERRORS,
     LawCode,
     Signal,
     constant,
     describe,
 )
+from robustarm.control.gains import ConstantGain, NonlinearDerivativeGain, NonlinearProportionalGain
+from robustarm.control.pd_gravity import PDGravity
+from robustarm.control.pd_plus import PDPlus
+from robustarm.control.pid import PIDGravity
+from robustarm.resources import ConfigError
 
 
 def pd_gravity_code(controller: PDGravity) -> LawCode:

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 import sympy as sp  # type: ignore[import-untyped]
 
-from robustarm.export.model_c import ModelCode, expression_functions, friction_parameters
-from robustarm.export.symbolic import symbols
+from robustarm.codegen.model_c import ModelCode, expression_functions, friction_parameters
+from robustarm.codegen.symbolic import symbols
 from robustarm.models.lagrange import LagrangianChain
 from robustarm.models.lagrange.dh_chain import DHChain
 from robustarm.models.lagrange.symbolic.chain import SymbolicChain, SymJoint, SymLink, SymRotor

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from robustarm.codegen.laws.common import LawCode, Signal, constant, describe, zeroed_init
 from robustarm.control.sliding_mode import SlidingMode
 from robustarm.control.slotine_li import SlotineLi
-from robustarm.export.laws.common import LawCode, Signal, constant, describe, zeroed_init
 
 _REFERENCE = (
     "    for (i = 0; i < N; ++i) {",

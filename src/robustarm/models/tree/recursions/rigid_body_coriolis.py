@@ -1,7 +1,8 @@
 """The Christoffel-form Coriolis matrix of a packed tree (for PD+ in the compiled loop).
 
 Pinocchio's ``computeCoriolisMatrix`` (Echeandia & Wensing's body-level factorisation), in the
-conventions of :mod:`robustarm.fast.rigid_body`, over the world frame so that subtree sums need
+conventions of :mod:`robustarm.models.tree.recursions.rigid_body`, over the world frame so that
+subtree sums need
 no frame changes.
 """
 
@@ -9,7 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from robustarm.fast.spatial import (
+from robustarm.kernels import kernel
+from robustarm.models.tree.recursions.spatial import (
     H_INERTIA,
     H_N,
     H_PARENT,
@@ -27,7 +29,6 @@ from robustarm.fast.spatial import (
     joint_axis,
     joint_placement_into,
 )
-from robustarm.kernels import kernel
 
 
 @kernel

@@ -1,10 +1,11 @@
 """Spatial algebra over a packed tree, and the layout of its parameters and work rows.
 
-The helpers of :mod:`robustarm.fast.rigid_body` (where the conventions are described): 3-vector
+The helpers of :mod:`robustarm.models.tree.recursions.rigid_body` (where the conventions are
+described): 3-vector
 and 3×3 arithmetic on scalars, a joint's placement, motions and forces carried between a body's
 frame and its parent's, inertias times motions and carried to the parent. Kernels (numba
 compiles them into the loop; they allocate nothing), and the index constants of ``theta``
-(:func:`robustarm.fast.tree_pack.pack_tree`) and of ``work`` (column i: body i).
+(:func:`robustarm.models.tree.recursions.tree_pack.pack_tree`) and of ``work`` (column i: body i).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import numpy as np
 
 from robustarm.kernels import kernel
 
-# The header of theta: where its sections start (see robustarm.fast.tree_pack).
+# The header of theta: where its sections start (see robustarm.models.tree.recursions.tree_pack).
 H_N, H_PARENT, H_TYPE, H_AXIS, H_ROTATION, H_TRANSLATION = 0, 1, 2, 3, 4, 5
 H_INERTIA, H_ARMATURE, H_GRAVITY, H_SIZE = 6, 7, 8, 9
 HEADER = 10

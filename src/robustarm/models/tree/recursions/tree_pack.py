@@ -1,4 +1,5 @@
-"""Pack a Pinocchio tree into the flat parameter array of :mod:`robustarm.fast.rigid_body`.
+"""Pack a Pinocchio tree into the flat parameter array of
+:mod:`robustarm.models.tree.recursions.rigid_body`.
 
 The compiled loop's model spec is ``(kind, theta, fv, fs)`` with theta one float64 array, so a
 tree's structure goes into theta too (integers stored as floats). Layout, for n joints (joint i
@@ -28,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.fast.spatial import (
+from robustarm.models.tree.recursions.spatial import (
     H_ARMATURE,
     H_AXIS,
     H_GRAVITY,

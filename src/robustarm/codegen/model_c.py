@@ -12,7 +12,7 @@ depend on the family::
 
 Closed forms are their own kernels traced through sympy (:mod:`.closed_form_c`), Lagrangian
 chains their Lagrange formulation derived in sympy (:mod:`.lagrange_c`); both are printed with
-common subexpressions shared (:func:`~robustarm.export.symbolic.c_assignments`).
+common subexpressions shared (:func:`~robustarm.codegen.symbolic.c_assignments`).
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.export.escape import is_identifier
-from robustarm.export.symbolic import c_assignments
+from robustarm.codegen.escape import is_identifier
+from robustarm.codegen.symbolic import c_assignments
 
 
 @dataclass(frozen=True)

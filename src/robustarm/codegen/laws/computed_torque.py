@@ -6,8 +6,7 @@ Step for step :func:`robustarm.control.computed_torque.computed_torque_law` (wit
 
 from __future__ import annotations
 
-from robustarm.control.computed_torque import ComputedTorque
-from robustarm.export.laws.common import (
+from robustarm.codegen.laws.common import (
     TRACKING_ERRORS,
     LawCode,
     Signal,
@@ -15,6 +14,7 @@ from robustarm.export.laws.common import (
     describe,
     zeroed_init,
 )
+from robustarm.control.computed_torque import ComputedTorque
 
 
 def computed_torque_code(controller: ComputedTorque) -> LawCode:

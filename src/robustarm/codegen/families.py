@@ -5,12 +5,12 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from robustarm.config import ConfigError
-from robustarm.export.closed_form_c import closed_form_code
-from robustarm.export.lagrange_c import lagrange_code
-from robustarm.export.model_c import ModelCode
+from robustarm.codegen.closed_form_c import closed_form_code
+from robustarm.codegen.lagrange_c import lagrange_code
+from robustarm.codegen.model_c import ModelCode
 from robustarm.models.closed_form.assemble import PackedKernelMethods
 from robustarm.models.lagrange import LagrangianChain
+from robustarm.resources import ConfigError
 
 
 def model_code(model: Any, *, regressor: bool = False) -> ModelCode:
@@ -21,7 +21,7 @@ def model_code(model: Any, *, regressor: bool = False) -> ModelCode:
         return lagrange_code(model, regressor=regressor)
     trees = sys.modules.get("robustarm.models.tree.model")  # loaded where a tree was built
     if trees is not None and isinstance(model, trees.PinocchioModel):
-        from robustarm.export.tree_c import tree_code
+        from robustarm.codegen.tree_c import tree_code
 
         return tree_code(model, regressor=regressor)
     raise ConfigError(

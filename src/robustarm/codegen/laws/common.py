@@ -1,7 +1,7 @@
 """What a law's emitter hands the file writer, and the C helpers the laws share.
 
 A law's C is the body of ``*_step`` (and of ``*_init``) over the model functions of
-:mod:`robustarm.export.model_c` and the helpers below, whose loops add in the order of the
+:mod:`robustarm.codegen.model_c` and the helpers below, whose loops add in the order of the
 kernels' primitives (:mod:`robustarm.kernels`), so the C sums what the Python sums.
 """
 
@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robustarm.export.model_c import c_array, c_number
+from robustarm.codegen.model_c import c_array, c_number
 
 HELPERS = {
     "matvec": """/* out = M v, M rows×cols row-major (kernels.matvec_into) */

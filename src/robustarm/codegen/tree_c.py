@@ -1,5 +1,6 @@
 """A rigid-body tree's (URDF, the Panda, the UR5) dynamics as C: the compiled engine's RNEA,
-CRBA and Coriolis recursions over the packed tree (:mod:`robustarm.fast.rigid_body`), taped
+CRBA and Coriolis recursions over the packed tree
+(:mod:`robustarm.models.tree.recursions.rigid_body`), taped
 into straight-line code (:mod:`.tape`) with the tree's placements and inertias folded in.
 
 As the Python model (:class:`~robustarm.models.tree.model.PinocchioModel`): B̂ by the CRBA,
@@ -13,12 +14,12 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.config import ConfigError
-from robustarm.export.model_c import ModelCode, friction_function, friction_parameters
-from robustarm.export.tape import Tape, run, straight_line, trace
-from robustarm.fast import rigid_body
-from robustarm.fast.spatial import H_ARMATURE, H_INERTIA, H_PARENT
-from robustarm.fast.tree_pack import pack_tree
+from robustarm.codegen.model_c import ModelCode, friction_function, friction_parameters
+from robustarm.codegen.tape import Tape, run, straight_line, trace
+from robustarm.models.tree.recursions import rigid_body
+from robustarm.models.tree.recursions.spatial import H_ARMATURE, H_INERTIA, H_PARENT
+from robustarm.models.tree.recursions.tree_pack import pack_tree
+from robustarm.resources import ConfigError
 
 
 def _function(signature: str, tape: Any, out: Any, target: str, reads: tuple[str, ...]) -> str:
@@ -128,7 +129,8 @@ def tree_code(model: Any, *, regressor: bool) -> ModelCode:
         )
     names = tuple(model.joint_names)
     return ModelCode(
-        f"rigid-body tree ({type(model).__name__}, RNEA/CRBA of robustarm.fast.rigid_body)",
+        f"rigid-body tree ({type(model).__name__}, RNEA/CRBA of "
+        "robustarm.models.tree.recursions.rigid_body)",
         n,
         _parameters(theta, names) + friction_parameters(model),
         functions,

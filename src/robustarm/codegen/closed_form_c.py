@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import sympy  # type: ignore[import-untyped]
 
-from robustarm.export.model_c import ModelCode, expression_functions, friction_parameters
-from robustarm.export.symbolic import symbols, traced
+from robustarm.codegen.model_c import ModelCode, expression_functions, friction_parameters
+from robustarm.codegen.symbolic import symbols, traced
 from robustarm.models.closed_form.assemble import PackedKernelMethods
 
 

@@ -1,9 +1,11 @@
 """The recursive rigid-body algorithms of a packed tree, for the compiled loop.
 
 Featherstone's recursive Newton–Euler (inverse dynamics), composite rigid-body (B(q)) and
-articulated-body (forward dynamics) algorithms, and (:mod:`robustarm.fast.rigid_body_coriolis`)
+articulated-body (forward dynamics) algorithms, and
+(:mod:`robustarm.models.tree.recursions.rigid_body_coriolis`)
 the Christoffel-form Coriolis matrix, over a tree of revolute and prismatic joints packed by
-:func:`robustarm.fast.tree_pack.pack_tree` into one flat float64 array ``theta`` (its layout is
+:func:`robustarm.models.tree.recursions.tree_pack.pack_tree` into one flat float64 array ``theta``
+(its layout is
 described there). They compute what Pinocchio's ``rnea``, ``crba``, ``nonLinearEffects``,
 ``aba``, ``computeGeneralizedGravity`` and ``computeCoriolisMatrix`` compute, in Pinocchio's
 conventions, so that a :class:`~robustarm.models.tree.model.PinocchioModel` runs in the
@@ -20,7 +22,8 @@ the frame's origin (xx, xy, xz, yy, yz, zz), so that sums and frame changes need
 Every function is a :func:`~robustarm.kernels.kernel`: plain Python that numba compiles into the
 loop (the reference path never runs them: it calls Pinocchio). They allocate nothing; per-body
 quantities live in ``work``, at least (:data:`WORK_ROWS`, n): column i holds body i's, one row
-per component (the ``W_*`` rows of :mod:`robustarm.fast.spatial`), so the compiled loop's own
+per component (the ``W_*`` rows of :mod:`robustarm.models.tree.recursions.spatial`), so the
+compiled loop's own
 work array serves.
 """
 
@@ -28,8 +31,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from robustarm.fast.rigid_body_coriolis import coriolis_into
-from robustarm.fast.spatial import (
+from robustarm.kernels import kernel
+from robustarm.models.tree.recursions.rigid_body_coriolis import coriolis_into
+from robustarm.models.tree.recursions.spatial import (
     H_ARMATURE,
     H_GRAVITY,
     H_INERTIA,
@@ -60,7 +64,6 @@ from robustarm.fast.spatial import (
     rotate_symmetric,
     work_array,
 )
-from robustarm.kernels import kernel
 
 __all__ = [
     "WORK_ROWS",

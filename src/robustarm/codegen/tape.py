@@ -1,6 +1,7 @@
 """Straight-line C from the compiled engine's own kernels, by running them on recorded values.
 
-The rigid-body recursions (:mod:`robustarm.fast.rigid_body`) are scalar kernels over a packed
+The rigid-body recursions (:mod:`robustarm.models.tree.recursions.rigid_body`) are scalar kernels
+over a packed
 tree. Run with the tree's numbers as they are and the joint variables as :class:`Var` s, every
 operation that touches a joint variable is recorded as one C statement, in the kernel's own
 order (so the C adds what the kernel adds, in the same order), while what depends on the tree
@@ -17,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.export.model_c import c_number
+from robustarm.codegen.model_c import c_number
 
 
 class Tape:
