@@ -26,7 +26,7 @@ old=$(mktemp)
 cp requirements/check.txt "$old" 2>/dev/null || : >"$old"
 # The lock is universal (every platform's markers and wheel hashes) for Python 3.11, the oldest
 # the package supports; the flags are here only, and the lock's header names this script.
-"$uv" pip compile pyproject.toml --extra dev --extra docs --universal --python-version 3.11 \
+"$uv" pip compile pyproject.toml --extra dev --extra docs --extra bench --universal --python-version 3.11 \
   --generate-hashes --upgrade --quiet --custom-compile-command "bash scripts/upgrade.sh" \
   -o requirements/check.txt
 echo "uv" | "$uv" pip compile - --generate-hashes --upgrade --quiet \

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -194,15 +195,32 @@ def run_simulation(
         packed = prepare(plant, controller)
     if engine == "compiled" and isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this: {packed}")
+    if isinstance(packed, str) and engine == "auto":
+        _say_once_if_no_compiler(packed)
     if not isinstance(packed, str):
         from robustarm.fast import engine as fast_engine
+        from robustarm.resources import ConfigError
 
-        return fast_engine.simulate_compiled(
-            plant, controller, trajectory, options, q=q, dq=dq, progress=progress, packed=packed
-        )
+        try:
+            return fast_engine.simulate_compiled(
+                plant, controller, trajectory, options, q=q, dq=dq, progress=progress,
+                packed=packed,
+            )  # fmt: skip
+        except ConfigError:  # a part the C generator cannot write (e.g. a custom ρ law)
+            if engine == "compiled":
+                raise
     return _simulate_reference(
         plant, controller, trajectory, options, q=q, dq=dq, sensors=sensors, progress=progress
     )
+
+
+@functools.cache
+def _say_once_if_no_compiler(reason: str) -> None:
+    """The one line a machine without a C compiler gets (once per process)."""
+    from robustarm.fast.toolchain import INSTALL
+
+    if reason == INSTALL:
+        warnings.warn(INSTALL, RuntimeWarning, stacklevel=4)
 
 
 def _simulate_reference(

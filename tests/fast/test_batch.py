@@ -15,10 +15,8 @@ from robustarm import (
     seed_reference,
     simulate,
 )
-from robustarm.metrics import METRIC_NAMES
-
-pytest.importorskip("numba")
 from robustarm.fast import simulate_batch
+from robustarm.metrics import METRIC_NAMES
 
 KP, KD = [49, 68], [15, 28]
 WRONG = TwoLinkArm().replace(a1=0.5, a2=0.7)

@@ -35,8 +35,6 @@ from robustarm.models.closed_form.scara import ScaraArm, params_from_geometry
 from robustarm.models.scara_geometry import WRONG
 from robustarm.trajectories import Quintic
 
-pytest.importorskip("numba")
-
 KP, KD = [49, 68], [15, 28]
 WRONG_ARM = TwoLinkArm().replace(a1=0.5, a2=0.7)
 TWO_LINK = {
@@ -236,31 +234,19 @@ def test_pinocchio_trees_run_compiled_like_the_closed_form() -> None:
     _close(r.q, closed.q, 1e-9)
 
 
-def test_every_kernel_primitive_and_boundary_is_known_to_the_compiled_engine() -> None:
-    from robustarm.fast import compiled
+def test_each_loop_is_keyed_by_what_it_was_generated_from() -> None:
+    """A changed gain, plant or generator source names another loop; the same inputs the same."""
+    from robustarm.fast import loop
 
-    names = {f.__name__ for f in ops.KERNELS}
-    assert {"computed_torque_law", "robust_law", "pd_plus_law", "mass_matrix_into"} <= names
-    assert set(compiled.SUBSTITUTES) == set(ops.BOUNDARIES)
-
-
-def test_each_loop_is_fingerprinted_by_the_files_it_compiles() -> None:
-    """A two-link robust loop covers its law, ρ laws, model and the shared kernels, and not
-    the other laws or families: an edit to those leaves its disk cache valid."""
-    from robustarm.fast import loops, packed
-    from robustarm.fast.packing import CT, PD_PLUS, ROBUST
-
-    two_link = packed.TwoLinkPacked
-    files = {p.name for p in loops.loop_files(ROBUST, two_link, two_link)}
-    assert {"robust.py", "rho.py", "two_link.py", "kernels.py", "integrators.py"} <= files
-    assert {"base.py", "compiled.py", "loops.py", "metrics.py", "options.py"} <= files
-    assert not files & {"computed_torque.py", "pd_plus.py", "gains.py", "scara.py"}
-    assert not files & {"rigid_body.py", "spatial.py"}
-    ct = {p.name for p in loops.loop_files(CT, two_link, packed.ScaraPacked)}
-    assert {"computed_torque.py", "two_link.py", "scara.py"} <= ct
-    assert not ct & {"robust.py", "rho.py", "pd_plus.py"}
-    pd = {p.name for p in loops.loop_files(PD_PLUS, two_link, two_link)}
-    assert {"pd_plus.py", "gains.py"} <= pd and "robust.py" not in pd
+    c = ComputedTorque(WRONG_ARM, KP, KD)
+    same = loop.description(TwoLinkArm(), ComputedTorque(WRONG_ARM, KP, KD), ())
+    assert loop.description(TwoLinkArm(), c, ()) == same
+    assert loop.description(TwoLinkArm(), ComputedTorque(WRONG_ARM, KP, [15, 28.5]), ()) != same
+    assert loop.description(TwoLinkArm().replace(a1=0.9), c, ()) != same
+    assert loop.description(TwoLinkArm(), c, (0,)) != same
+    files = {path.name for path in loop._generator_files()}
+    assert {"robust.py", "common.py", "plant_c.py", "two_link.py", "rigid_body.py"} <= files
+    assert {"loop_c.py", "metrics.py", "options.py", "source.py"} <= files
 
 
 @pytest.mark.parametrize("name", ["sub", "add", "matvec", "matvec_add", "dot", "norm", "scale"])

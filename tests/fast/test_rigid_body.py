@@ -1,7 +1,8 @@
 """The compiled rigid-body tree (robustarm.models.tree.recursions.rigid_body) against Pinocchio,
 and in the loop.
 
-Cross-checks: RNEA, CRBA, the bias C q̇ + g, g, ABA and the Coriolis matrix, compiled by numba
+Cross-checks: RNEA, CRBA, the bias C q̇ + g, g, ABA and the Coriolis matrix, run as Python (taped
+into C they are the compiled loop's)
 from the packed tree, equal Pinocchio's own algorithms on the built-in trees (with a payload and
 with armature too) and on a branching tree of unaligned revolute and prismatic joints, to 1e-10
 relative to the size of the result, at random states. Then the compiled closed loop on trees
@@ -15,10 +16,7 @@ import zlib
 import numpy as np
 import pytest
 
-pytest.importorskip("numba")
 pin = pytest.importorskip("pinocchio")
-
-import numba  # noqa: E402
 
 from robustarm import (  # noqa: E402
     AdaptiveRho,
@@ -30,63 +28,26 @@ from robustarm import (  # noqa: E402
 )
 from robustarm.control import ConstantGain  # noqa: E402
 from robustarm.control.pd_plus import PDPlus  # noqa: E402
-from robustarm.fast import compiled, compiled_support, rigid_body  # noqa: E402
-from robustarm.fast.packed import TreePacked  # noqa: E402
+from robustarm.fast import compiled_support  # noqa: E402
 from robustarm.fast.packing import pack_model  # noqa: E402
 from robustarm.models.friction import Friction  # noqa: E402
 from robustarm.models.robots import load_robot  # noqa: E402
 from robustarm.models.tree.model import PinocchioModel  # noqa: E402
+from robustarm.models.tree.recursions import rigid_body  # noqa: E402
 from robustarm.models.tree.recursions.tree_pack import pack_tree  # noqa: E402
 from robustarm.models.tree.wrong_copy import ParameterChange, wrong_copy  # noqa: E402
 from robustarm.trajectories import Sinusoid  # noqa: E402
 
-# Every test here compiles the tree recursions with numba on first use (15–35 s): the full
-# suite's, not the edit loop's.
+# The recursions run as Python here, and the loops compile Panda-sized C: the full suite's.
 pytestmark = pytest.mark.slow
 
 TOLERANCE = 1e-10
-OPTIONS = compiled.OPTIONS  # the compiled loop's own options (no NRT)
 
 
-# -- numba-compiled entry points to the kernels ------------------------------------------------
+# -- the kernels, run as Python (the C engine runs them taped: robustarm.codegen.tape) --------
 
-
-def _entry_points(stamp: int):
-    """numba-compiled calls of the kernels, cached on disk under the compiled engine's
-    fingerprint of its sources (see robustarm.fast.compiled): an edit recompiles them."""
-
-    def rnea(theta, q, dq, ddq, out, work):
-        _ = stamp
-        rigid_body.rnea_into(theta, q, dq, ddq, out, work)
-
-    def bias(theta, q, dq, out, work):
-        _ = stamp
-        rigid_body.bias_into(theta, q, dq, out, work)
-
-    def gravity(theta, q, out, work):
-        _ = stamp
-        rigid_body.gravity_into(theta, q, out, work)
-
-    def crba(theta, q, B, work):
-        _ = stamp
-        rigid_body.crba_into(theta, q, B, work)
-
-    def aba(theta, q, dq, tau, out, work):
-        _ = stamp
-        rigid_body.aba_into(theta, q, dq, tau, out, work)
-
-    def coriolis(theta, q, dq, C, work):
-        _ = stamp
-        rigid_body.coriolis_into(theta, q, dq, C, work)
-
-    jit = numba.njit(cache=True, **OPTIONS)
-    return tuple(jit(f) for f in (rnea, bias, gravity, crba, aba, coriolis))
-
-
-_KERNELS = ("rnea", "bias", "gravity", "crba", "aba", "coriolis")
-_rnea, _bias, _gravity, _crba, _aba, _coriolis = _entry_points(
-    compiled.fingerprint_of(*(getattr(rigid_body, f"{name}_into") for name in _KERNELS))
-)
+_rnea, _bias, _gravity = rigid_body.rnea_into, rigid_body.bias_into, rigid_body.gravity_into
+_crba, _aba, _coriolis = rigid_body.crba_into, rigid_body.aba_into, rigid_body.coriolis_into
 
 
 # -- the trees ---------------------------------------------------------------------------------
@@ -313,7 +274,7 @@ def test_auto_runs_trees_compiled(monkeypatch) -> None:
     monkeypatch.setattr(engine, "simulate_compiled", spy)
     controller = ComputedTorque(PANDA, KP, KD)
     packed = pack_model(PANDA)
-    assert not isinstance(packed, str) and packed.family is TreePacked
+    assert not isinstance(packed, str) and packed.is_tree
     r = simulate(Plant(PANDA), controller, PANDA_TRAJ, t_final=0.05, q0=PANDA_HOME)
     assert calls == [1] and r.t.size == 51 and not r.diverged
 
@@ -328,18 +289,6 @@ def test_a_batch_of_trees_equals_its_single_runs() -> None:
     for b in range(2):
         single = simulate(plant, controller, PANDA_TRAJ, t_final=0.1, q0=q0[b])
         _same_run(batch.result(b), single, 1e-12)
-
-
-def test_the_engine_fingerprint_covers_the_tree_kernels() -> None:
-    """An edit to the recursions must recompile the disk-cached loop."""
-    from robustarm.fast import loops
-    from robustarm.fast.packing import CT, PD_PLUS
-
-    files = {path.name for path in loops.loop_files(CT, TreePacked, TreePacked)}
-    assert {"rigid_body.py", "spatial.py"} <= files
-    # PD+ reads C(q, q̇) of the tree: the Coriolis recursion joins its loop's sources.
-    files = {path.name for path in loops.loop_files(PD_PLUS, TreePacked, TreePacked)}
-    assert {"rigid_body.py", "rigid_body_coriolis.py", "spatial.py"} <= files
 
 
 def test_a_tree_controller_on_a_closed_form_plant() -> None:

@@ -76,6 +76,13 @@ def run(*, quick: bool, only: list[str] | None = None, out: Path | None = None) 
     unknown = sorted(set(only or ()) - set(BENCHES))
     if unknown:
         raise ConfigError(f"unknown case {unknown[0]!r}: expected some of {', '.join(BENCHES)}")
+    import importlib.util
+
+    if importlib.util.find_spec("numba") is None:
+        raise ConfigError(
+            "the bench compares the compiled engine with hand-written numba loops, and numba is "
+            "not installed: install the bench's extra, e.g. .venv/bin/pip install '.[bench]'"
+        )
     rows: list[Row] = []
     for name, bench in BENCHES.items():
         if only and name not in only:

@@ -6,8 +6,8 @@ Python loop of those calls only, on the states the run went through. Per sample 
 torque law makes one ``rnea`` on the controller's model; the robust law (online ρ, V̇ from the
 plant) one ``crba`` and one ``nonLinearEffects`` on the controller's model and one ``aba`` on the
 plant (the privileged q̈); each RK4 step makes four ``aba`` on the plant. The compiled loop makes
-the same calls to its own compiled recursions (:mod:`robustarm.models.tree.recursions.rigid_body`),
-so the ratio
+the same calls to the recursions of :mod:`robustarm.models.tree.recursions.rigid_body` taped into
+straight-line C, so the ratio
 compiled / calls is the cost of the whole loop against the cost of Pinocchio's calls alone.
 
 The Panda of the bundled experiments: a 1 kg payload on the plant that the controller's model
@@ -16,7 +16,6 @@ The Panda of the bundled experiments: a 1 kg payload on the plant that the contr
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -90,86 +89,10 @@ def pinocchio_calls(plant: Any, controller: Any, result: Any) -> tuple[Callable[
     return run, f"(crba + nle + aba + 4 aba) × {ticks - 1} + crba + nle + aba"
 
 
-def _per_call(plant: Any, calls: int) -> list[tuple[str, float, float]]:
-    """(name, compiled µs, Pinocchio-from-Python µs) per call at random Panda states."""
-    import numba
-    import pinocchio as pin
-
-    from robustarm.fast import compiled, rigid_body
-    from robustarm.models.tree.recursions.tree_pack import pack_tree
-
-    # The disk-cache key of these entry points: the files the recursions they call come from.
-    stamp = compiled.fingerprint_of(
-        rigid_body.aba_into, rigid_body.rnea_into, rigid_body.crba_into, rigid_body.bias_into
-    )
-
-    def loops(stamp: int) -> tuple[Any, ...]:
-        def aba(theta, q, dq, tau, out, work, count):
-            _ = stamp
-            for _k in range(count):
-                rigid_body.aba_into(theta, q, dq, tau, out, work)
-
-        def rnea(theta, q, dq, ddq, out, work, count):
-            _ = stamp
-            for _k in range(count):
-                rigid_body.rnea_into(theta, q, dq, ddq, out, work)
-
-        def crba(theta, q, B, work, count):
-            _ = stamp
-            for _k in range(count):
-                rigid_body.crba_into(theta, q, B, work)
-
-        def bias(theta, q, dq, out, work, count):
-            _ = stamp
-            for _k in range(count):
-                rigid_body.bias_into(theta, q, dq, out, work)
-
-        jit = numba.njit(cache=True, **compiled.OPTIONS)
-        return tuple(jit(f) for f in (aba, rnea, crba, bias))
-
-    c_aba, c_rnea, c_crba, c_bias = loops(stamp)
-    tree = plant.model.tree
-    data = tree.createData()
-    theta = pack_tree(tree)
-    n = tree.nv
-    rng = np.random.default_rng(0)
-    q, dq, x = rng.uniform(-1.0, 1.0, (3, n))
-    out, B, work = np.empty(n), np.empty((n, n)), rigid_body.work_array(n)
-    cases = {
-        "aba": (
-            lambda k: c_aba(theta, q, dq, x, out, work, k),
-            lambda: pin.aba(tree, data, q, dq, x),
-        ),
-        "rnea": (
-            lambda k: c_rnea(theta, q, dq, x, out, work, k),
-            lambda: pin.rnea(tree, data, q, dq, x),
-        ),
-        "crba": (lambda k: c_crba(theta, q, B, work, k), lambda: pin.crba(tree, data, q)),
-        "nonLinearEffects": (
-            lambda k: c_bias(theta, q, dq, out, work, k),
-            lambda: pin.nonLinearEffects(tree, data, q, dq),
-        ),
-    }
-    rows = []
-    for name, (ours, theirs) in cases.items():
-        ours(10)
-        best_ours = best_theirs = float("inf")
-        for _ in range(5):
-            start = time.perf_counter()
-            ours(calls)
-            best_ours = min(best_ours, (time.perf_counter() - start) / calls)
-            start = time.perf_counter()
-            for _k in range(calls):
-                theirs()
-            best_theirs = min(best_theirs, (time.perf_counter() - start) / calls)
-        rows.append((name, best_ours * 1e6, best_theirs * 1e6))
-    return rows
-
-
 def bench_trees(quick: bool) -> list[Any]:
     """The rows of target 4's compiled tree (see the module docstring)."""
     from robustarm import simulate
-    from robustarm.bench.common import Row, _row, _times
+    from robustarm.bench.common import _row, _times
 
     plant, traj, laws = _setup()
     t_final = 1.0 if quick else 10.0
@@ -213,17 +136,4 @@ def bench_trees(quick: bool) -> list[Any]:
                 ratio_means="reference / compiled",
             ),
         ]
-    for name, ours, theirs in _per_call(plant, 2000 if quick else 20000):
-        rows.append(
-            Row(
-                "4 Panda tree",
-                f"one {name}: compiled kernel (numba loop) vs pin.{name} from Python",
-                ours,
-                "",
-                "µs",
-                baseline=f"pin.{name} from Python: {theirs:.3g} µs",
-                ratio=ours / theirs,
-                ratio_means="compiled / Pinocchio",
-            )
-        )
     return rows

@@ -41,6 +41,7 @@ class Library:
     prefix: str
     header: str
     source: str
+    log_names: tuple[str, ...] = ()  # what ``*_log`` writes, in order (``*_log_names``)
 
     @property
     def header_name(self) -> str:
@@ -151,7 +152,9 @@ unsigned long {prefix}_state_size(void);
 """
     log_lines = []
     for signal in law.signals:
-        if signal.size == 1:
+        # an array field of one entry (a one-joint arm's z[1]) is still written as an array
+        array = any(re.search(rf"\b{re.escape(signal.name)}\[", decl) for decl in law.state)
+        if signal.size == 1 and not array:
             log_lines.append(f"    out[k++] = s->{signal.name};")
         else:
             log_lines.append(
@@ -216,4 +219,4 @@ unsigned long {prefix}_state_size(void)
     return (unsigned long)sizeof({prefix}_state);
 }}
 """
-    return Library(prefix, header, source)
+    return Library(prefix, header, source, tuple(names.split(",")) if names else ())

@@ -1,7 +1,8 @@
 """``robustarm export``: an experiment's controller as a C library, written and checked.
 
 :func:`export_library` builds the experiment and turns its controller and the controller's
-model into C (:mod:`.laws`, :mod:`.model_c`, :mod:`.source`); :func:`write_export` writes the
+model into C (:mod:`robustarm.codegen`, the generator whose text the compiled
+loop includes too); :func:`write_export` writes the
 folder atomically (:func:`robustarm.output.folders.atomic_folder`): nothing half-written.
 """
 
@@ -9,28 +10,15 @@ from __future__ import annotations
 
 import datetime
 from pathlib import Path
-from typing import Any
 
-from robustarm.codegen.families import model_code
-from robustarm.codegen.laws import law_code, refuse_privileged
-from robustarm.codegen.source import Library, Provenance, c_prefix, library
+from robustarm.codegen.controller import controller_library
+from robustarm.codegen.source import Library, Provenance
 from robustarm.config import ConfigError, ExperimentConfig
 from robustarm.config.builders import Experiment, build
-from robustarm.control import RobustInverseDynamics, SlotineLi
 from robustarm.export.build_files import cmakelists, main_c, makefile
 from robustarm.output.folders import atomic_folder, check_replaceable
 
 LOGGED_INPUTS = "logged_inputs.csv"  # written by --check: the inputs the checked C loop read
-
-
-def controller_library(controller: Any, prefix: str, origin: Provenance) -> Library:
-    """``controller`` (a built law on its model) as C; ConfigError for what cannot be exported."""
-    if isinstance(controller, RobustInverseDynamics):
-        refuse_privileged(controller)  # before the model's C is derived
-    needs_regressor = isinstance(controller, SlotineLi)
-    model = model_code(getattr(controller, "model", None), regressor=needs_regressor)
-    law = law_code(controller, model.regressor_size)
-    return library(c_prefix(prefix), law, model, origin)
 
 
 def export_library(experiment: Experiment, *, version: str, date: str | None = None) -> Library:

@@ -1,10 +1,10 @@
-"""Fast paths: the compiled closed loop (numba) and batches of runs.
+"""The compiled engine: the closed loop as generated C, single runs and batches.
 
 :func:`robustarm.simulate.simulate` dispatches here by itself (``engine="auto"``) when the
-plant's model and the controller have compiled implementations; :func:`simulate_batch` runs a
-batch of perturbed plants in parallel. How one implementation of each model and law serves both
-the NumPy objects and the compiled loop: :mod:`robustarm.kernels`. numba is imported only when
-a compiled run is first asked for.
+plant and the controller have a C form (:func:`compiled_support`); :func:`simulate_batch` runs a
+batch of perturbed plants over the machine's cores. The controller's part of the loop is the
+library ``robustarm export`` writes (:mod:`robustarm.codegen`); the loop around it:
+:mod:`.loop_c`; building and caching: :mod:`.toolchain`.
 """
 
 from __future__ import annotations

@@ -1,22 +1,29 @@
-"""Batches: many runs of one controller design on perturbed plants, compiled and in parallel."""
+"""Batches: many runs of one controller design on perturbed plants, compiled and in parallel.
+
+The plant's packed entries that differ between the runs (and from the plant's own) are read
+per run by one compiled loop (:mod:`robustarm.fast.loop`); the others are folded into it. Runs
+whose *controller's* model differs are grouped, one loop per distinct model: a controller's
+numbers are constants of its C, as in the library ``export`` writes."""
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.engine import sample_references, unpack_signals
-from robustarm.fast.packing import ROBUST, prepare
+from robustarm.fast.engine import logged_layout, sample_references, unpack_signals
+from robustarm.fast.packing import prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE, finish_running_metrics
 from robustarm.options import OK, check_options, divergence_message, run_bytes
 from robustarm.plant import Plant
 from robustarm.resources import check_memory
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
-from robustarm.types import Array
+from robustarm.types import Array, Index
 
 # -- batches -----------------------------------------------------------------------------------
 
@@ -133,25 +140,28 @@ def simulate_batch(
     late_fraction: float = 0.5,
     threads: int | None = None,
 ) -> BatchResult:
-    """Run a batch of closed loops compiled and in parallel (numba ``prange``).
+    """Run a batch of closed loops compiled and in parallel (threads over the compiled loop).
 
-    plant_params : (B, P) packed parameters of the plant's closed-form model, one row per run
-    (``TwoLinkParams.as_array()`` order; default: the plant's own for every run);
-    model_params : (B, P) the same for the controller's model; q0, dq0 : (n,) or (B, n).
+    plant_params : (B, P) packed parameters of the plant's model, one row per run (a closed
+    form's ``theta``, e.g. ``TwoLinkParams.as_array()`` order, or a packed tree; default: the
+    plant's own for every run); model_params : (B, P) the same for the controller's model (a
+    closed form; one loop per distinct row); q0, dq0 : (n,) or (B, n).
     B is the common leading size of whichever of these is batched (1 if none is).
     log_every : keep every ``log_every``-th sample of the series (the metrics see every one);
-    keep_series : False keeps metrics only. threads : numba threads (default: all cores).
-    Each run equals :func:`~robustarm.simulate.simulate` of the same plant and controller.
+    keep_series : False keeps metrics only. threads : threads (default: every core); the numbers
+    do not depend on it. Each run equals :func:`~robustarm.simulate.simulate` of the same plant
+    and controller.
     """
+    from robustarm.fast.loop import compiled_loop
+
     steps = check_options(t_final, dt_control, substeps, divergence_bound)
     if int(log_every) != log_every or log_every < 1:
         raise ValueError(f"log_every = {log_every!r}: expected an integer >= 1")
     if not 0 < late_fraction <= 1:
         raise ValueError(f"late_fraction = {late_fraction!r}: expected 0 < late_fraction <= 1")
-    packed = prepare(plant, controller)  # numba installed, every part packed
+    packed = prepare(plant, controller)
     if isinstance(packed, str):
         raise ValueError(f"simulate_batch needs the compiled engine: {packed}")
-    pmodel, pctrl = packed
     n = plant.n
     sizes = {
         name: np.shape(v)[0]
@@ -168,11 +178,10 @@ def simulate_batch(
     B = int(next(iter(sizes.values()), 1))
     if B < 1:
         raise ValueError("the batch is empty")
-    plant_theta = _batch_rows("plant_params", plant_params, pmodel.theta, B)
-    model_theta = _batch_rows("model_params", model_params, pctrl.model.theta, B)
-    # Writable copies: numba compiles read-only arrays (a broadcast view) as another type.
-    plant_theta = np.broadcast_to(plant_theta, (B, plant_theta.shape[-1])).copy()
-    model_theta = np.broadcast_to(model_theta, (B, model_theta.shape[-1])).copy()
+    plant_theta = _batch_rows("plant_params", plant_params, packed.plant.theta, B)
+    model_theta = _batch_rows("model_params", model_params, packed.model.theta, B)
+    plant_theta = np.broadcast_to(plant_theta, (B, plant_theta.shape[-1]))
+    model_theta = np.broadcast_to(model_theta, (B, model_theta.shape[-1]))
 
     def initial(name: str, value: Array | None) -> Array:
         v = np.zeros(n) if value is None else np.asarray(value, dtype=float)
@@ -183,11 +192,6 @@ def simulate_batch(
     q, dq = initial("q0", q0), initial("dq0", dq0)
     t_all = np.arange(steps + 1) * dt_control
     ref, refs = sample_references(trajectory, t_all, n)
-    ref0 = type(ref)(ref.q[0], ref.dq[0], ref.ddq[0])
-    if (q0 is not None and np.ndim(q0) == 2) or (dq0 is not None and np.ndim(dq0) == 2):
-        cpar = np.stack([pctrl.initial_params(q[b], dq[b], ref0) for b in range(B)])
-    else:
-        cpar = np.tile(pctrl.initial_params(q[0], dq[0], ref0), (B, 1))
     x = np.ascontiguousarray(np.concatenate([q, dq], axis=1))
     rows = steps // log_every + 1 if keep_series else 0
     check_memory(
@@ -195,40 +199,39 @@ def simulate_batch(
         run_bytes(n, max(rows - 1, 0), B) + float(steps + 1) * 3 * n * 8,  # + the references
         "keep fewer samples (log_every, keep_series=False) or split the batch",
     )
+    varying = tuple(int(k) for k in np.flatnonzero((plant_theta != packed.plant.theta).any(0)))
+    P = np.ascontiguousarray(plant_theta[:, list(varying)], dtype=float)
+    layout = logged_layout(controller, n)
+    size = sum(int(np.prod(shape)) for _, shape in layout)
     series = np.full((B, 3, rows, n), np.nan)
-    signals = np.full((B, pctrl.n_signals, rows), np.nan)
+    signals = np.full((B, size, rows), np.nan)
     acc = np.zeros((B, RUNNING_ROWS, n))
-    status = np.zeros(B, dtype=np.int64)
-    last = np.zeros(B, dtype=np.int64)
+    outcome = np.zeros(B, dtype=np.int64)
     rho_final = np.zeros(B)
-    import numba
-
-    from robustarm.fast import loops  # imports numba: on the first compiled run only
-    from robustarm.fast.compiled import scratch
-
-    buffers = scratch(n, (B,), tree=pmodel.is_tree or pctrl.model.is_tree)
-    run_batch = loops.batch_loop(pctrl.kind, pctrl.model.family, pmodel.family)
-
-    previous = numba.get_num_threads()
-    if threads is not None:
-        numba.set_num_threads(int(threads))
-    try:
-        run_batch(
-            model_theta, pctrl.model.fv, pctrl.model.fs, plant_theta, pmodel.fv, pmodel.fs,
-            pctrl.Kp, pctrl.Kd, pctrl.Q, cpar,
-            pctrl.rho_law, pctrl.kp_gain, pctrl.kd_gain, refs, float(dt_control), int(substeps),
-            float(divergence_bound), int(log_every),
-            float(t_all[0] + (1 - late_fraction) * (t_all[-1] - t_all[0])),
-            SETTLING_TOLERANCE, x, series, signals, acc, status, last, rho_final, True, *buffers,
+    late_start = float(t_all[0] + (1 - late_fraction) * (t_all[-1] - t_all[0]))
+    cores = threads if threads is not None else (os.cpu_count() or 1)
+    for members, design in _by_model(controller, model_theta, packed.model.theta):
+        loop = compiled_loop(plant.model, design, varying)
+        whole = members.size == B
+        parts = [
+            a if whole else np.ascontiguousarray(a[members]) for a in (P, x, series, signals, acc)
+        ]
+        out, rho = loop.run(
+            parts[0], parts[1], refs, dt=float(dt_control), substeps=int(substeps),
+            bound=float(divergence_bound), log_every=int(log_every), rows=rows,
+            late_start=late_start, tolerance=SETTLING_TOLERANCE, series=parts[2],
+            signals=parts[3], acc=parts[4], threads=cores,
         )  # fmt: skip
-    finally:
-        numba.set_num_threads(previous)
+        if not whole:
+            x[members], series[members], signals[members], acc[members] = parts[1:]
+        outcome[members], rho_final[members] = out, rho
+    status, last = np.divmod(outcome, steps + 1)
     samples = last + 1
     complete = status == OK
     metrics: dict[str, Array] = dict(
         finish_running_metrics(acc, samples.astype(float), dt_control, complete=complete)
     )
-    if pctrl.kind == ROBUST:
+    if any(name == "rho" for name, _ in layout):
         metrics["rho_final"] = rho_final
     logged = slice(0, rows * log_every, log_every)
     return BatchResult(
@@ -239,7 +242,7 @@ def simulate_batch(
         q_ref=np.ascontiguousarray(ref.q[logged], dtype=float),
         dq_ref=np.ascontiguousarray(ref.dq[logged], dtype=float),
         ddq_ref=np.ascontiguousarray(ref.ddq[logged], dtype=float),
-        signals=unpack_signals(pctrl, signals, rows, (B,)),
+        signals=unpack_signals(layout, signals, rows, (B,)),
         metrics=metrics,
         diverged=~complete,
         messages=tuple(
@@ -251,6 +254,28 @@ def simulate_batch(
         log_every=int(log_every),
         joint_units=tuple(getattr(plant.model, "joint_units", ())),
     )
+
+
+def _by_model(controller: Any, rows: Array, own: Array) -> list[tuple[Index, Any]]:
+    """The runs (indices) per distinct controller model row, each with its controller."""
+    unique, inverse = np.unique(rows, axis=0, return_inverse=True)
+    groups = []
+    for u, row in enumerate(unique):
+        members = np.flatnonzero(inverse.ravel() == u)
+        design = controller
+        if not np.array_equal(row, own):
+            model = controller.model
+            names = getattr(getattr(model, "_kernels", None), "PARAMETER_NAMES", None)
+            if names is None:
+                raise ValueError(
+                    "model_params: only a closed-form controller model can vary within a batch "
+                    f"(a {type(model).__name__} is given whole, one controller per model)"
+                )
+            design = dataclasses.replace(
+                controller, model=model.replace(**dict(zip(names, map(float, row), strict=True)))
+            )
+        groups.append((members, design))
+    return groups
 
 
 __all__ = ["BatchResult", "simulate_batch"]

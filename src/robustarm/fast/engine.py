@@ -1,7 +1,7 @@
-"""The compiled path of :func:`robustarm.simulate.simulate`: run the loop, build the Result.
+"""The compiled path of :func:`robustarm.simulate.simulate`: run the C loop, build the Result.
 
-Which plants and controllers it takes, and how they are packed: :mod:`robustarm.fast.packing`.
-Batches of runs: :mod:`robustarm.fast.batch`.
+Which plants and controllers it takes: :mod:`robustarm.fast.packing`; the loop itself:
+:mod:`robustarm.fast.loop`. Batches of runs: :mod:`robustarm.fast.batch`.
 """
 
 from __future__ import annotations
@@ -12,15 +12,13 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.packing import PackedController, PackedModel, prepare
+from robustarm.fast.packing import Prepared, prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE
 from robustarm.options import OK, divergence_message
 from robustarm.plant import Plant
 from robustarm.result import Result
 from robustarm.trajectories import Trajectory
 from robustarm.types import Array
-
-# -- one run -----------------------------------------------------------------------------------
 
 
 def sample_references(trajectory: Trajectory, t: Array, n: int) -> tuple[Any, Array]:
@@ -33,13 +31,26 @@ def sample_references(trajectory: Trajectory, t: Array, n: int) -> tuple[Any, Ar
     return ref, refs
 
 
+def logged_layout(controller: Controller, n: int) -> tuple[tuple[str, tuple[int, ...]], ...]:
+    """The names and per-sample shapes of what the reference loop logs for ``controller``:
+    the fields of its state class (:func:`~robustarm.control.base.logged_signals`), read from
+    the state it starts from at rest; the C law's ``*_log`` writes them in this order."""
+    from robustarm.control.base import logged_signals
+    from robustarm.trajectories import Reference
+
+    zeros = np.zeros(n)
+    state = controller.init(zeros, zeros, Reference(zeros, zeros, zeros))
+    return tuple((name, np.shape(value)) for name, value in logged_signals(state).items())
+
+
 def unpack_signals(
-    packed: PackedController, signals: Array, stop: int, lead: tuple[int, ...] = ()
-) -> dict[str, Array]:
+    layout: tuple[tuple[str, tuple[int, ...]], ...], signals: Array, stop: int,
+    lead: tuple[int, ...] = (),
+) -> dict[str, Array]:  # fmt: skip
     """(..., S, rows) → name → (..., rows[:stop], *shape)."""
     out: dict[str, Array] = {}
     start = 0
-    for name, shape in packed.signals:
+    for name, shape in layout:
         size = int(np.prod(shape))
         block = signals[..., start : start + size, :stop]  # (..., size, T)
         block = np.moveaxis(block, -2, -1).reshape((*lead, block.shape[-1], *shape))
@@ -57,7 +68,7 @@ def simulate_compiled(
     q: Array,
     dq: Array,
     progress: Callable[[int, int], None] | None = None,
-    packed: tuple[PackedModel, PackedController] | str | None = None,
+    packed: Prepared | str | None = None,
 ) -> Result:
     """The compiled path of :func:`robustarm.simulate.simulate` (the same Result to rounding).
 
@@ -66,32 +77,29 @@ def simulate_compiled(
     with the same arguments the reference loop would have passed along the way. ``packed``:
     :func:`prepare`'s answer.
     """
+    from robustarm.fast.loop import compiled_loop
+
     steps, dt_control, bound = options.steps, options.dt_control, options.divergence_bound
     if packed is None:
         packed = prepare(plant, controller)
     if isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this plant and controller: {packed}")
-    pmodel, pctrl = packed
-    from robustarm.fast import loops  # imports numba: on the first compiled run only
-    from robustarm.fast.compiled import scratch
-
     n = plant.n
+    loop = compiled_loop(plant.model, controller)
+    layout = logged_layout(controller, n)
     t = np.arange(steps + 1) * dt_control
     ref, refs = sample_references(trajectory, t, n)
-    x = np.concatenate([q, dq])
+    x = np.concatenate([q, dq])[None, :].astype(float)
     T = steps + 1
-    series = np.empty((3, T, n))
-    signals = np.empty((pctrl.n_signals, T))
-    acc = np.zeros((RUNNING_ROWS, n))
-    buffers = scratch(n, tree=pmodel.is_tree or pctrl.model.is_tree)
-    ref0 = type(ref)(ref.q[0], ref.dq[0], ref.ddq[0])
-    run_one = loops.single_loop(pctrl.kind, pctrl.model.family, pmodel.family)
-    status, k, _rho = run_one(
-        pctrl.model.spec(), pmodel.spec(), pctrl.Kp, pctrl.Kd, pctrl.Q,
-        pctrl.initial_params(q, dq, ref0), pctrl.rho_law, pctrl.kp_gain, pctrl.kd_gain, refs,
-        float(dt_control), int(options.substeps), float(bound), 1, 0.0, SETTLING_TOLERANCE,
-        x, series, signals, acc, False, *buffers,
+    series = np.empty((1, 3, T, n))
+    signals = np.empty((1, loop.log_size, T))
+    acc = np.zeros((1, RUNNING_ROWS, n))
+    outcome, _rho = loop.run(
+        np.zeros((1, 0)), x, refs, dt=float(dt_control), substeps=int(options.substeps),
+        bound=float(bound), log_every=1, rows=T, late_start=0.0, tolerance=SETTLING_TOLERANCE,
+        series=series, signals=signals, acc=acc,
     )  # fmt: skip
+    status, k = divmod(int(outcome[0]), steps + 1)
     stop = k + 1
     if progress is not None:
         done = steps if status == OK else k
@@ -99,13 +107,13 @@ def simulate_compiled(
             progress(j, steps)
     return Result(
         t=t[:stop],
-        q=series[0, :stop],
-        dq=series[1, :stop],
+        q=series[0, 0, :stop],
+        dq=series[0, 1, :stop],
         q_ref=np.ascontiguousarray(ref.q[:stop], dtype=float),
         dq_ref=np.ascontiguousarray(ref.dq[:stop], dtype=float),
         ddq_ref=np.ascontiguousarray(ref.ddq[:stop], dtype=float),
-        tau=series[2, :stop],
-        signals=unpack_signals(pctrl, signals, stop),
+        tau=series[0, 2, :stop],
+        signals=unpack_signals(layout, signals[0], stop),
         joint_units=tuple(getattr(plant.model, "joint_units", ())),
         dt_control=dt_control,
         diverged=status != OK,
@@ -113,4 +121,4 @@ def simulate_compiled(
     )
 
 
-__all__ = ["sample_references", "simulate_compiled", "unpack_signals"]
+__all__ = ["logged_layout", "sample_references", "simulate_compiled", "unpack_signals"]

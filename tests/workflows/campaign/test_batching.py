@@ -32,13 +32,15 @@ def test_batch_key_groups_runs_that_differ_only_in_their_arms() -> None:
     assert batch_key(a) == batch_key(b)
     assert batch_key(a) != batch_key(other_gain)
     assert batch_key(a) != batch_key(other_time)
-    assert batch_key(experiment("seed_pd_gravity")) is None  # a baseline: no compiled form
+    assert batch_key(experiment("seed_pd_gravity")) is not None  # every exported law compiles
+    assert batch_key(experiment("seed_noisy")) is None  # sensors: the reference loop
 
 
 def test_chunk_metrics_equal_single_runs_in_order() -> None:
     experiments = [
         experiment("seed_adaptive_k1000", "plant.params.a1=1.2"),
-        experiment("seed_pd_gravity"),  # reference loop, between two batch members
+        experiment("seed_pd_gravity"),  # another law, between two batch members
+        experiment("seed_noisy"),  # sensors: the reference loop
         experiment("seed_adaptive_k1000", "plant.params.m_l1=35", "simulation.q0=[0.2, -0.1]"),
         experiment("seed_ct_uncertain", "plant.params.a2=0.8"),  # a batch of its own
         experiment("seed_adaptive_k1000_eps007"),

@@ -23,8 +23,11 @@ from robustarm.resources import ConfigError
 __all__ = ["HELPERS", "LawCode", "Signal", "law_code", "refuse_privileged"]
 
 
-def law_code(controller: Any, regressor_size: int = 0) -> LawCode:
-    """The C of ``controller``'s law; ConfigError (one line) for what export cannot write."""
+def law_code(controller: Any, regressor_size: int = 0, *, simulated: bool = False) -> LawCode:
+    """The C of ``controller``'s law; ConfigError (one line) for what export cannot write.
+
+    ``simulated``: for the compiled loop, which can also give the robust law the plant's true
+    acceleration (a privileged signal ``export`` refuses)."""
     if getattr(controller, "needs_plant_acceleration", False) and not isinstance(
         controller, RobustInverseDynamics
     ):
@@ -34,7 +37,7 @@ def law_code(controller: Any, regressor_size: int = 0) -> LawCode:
         )
     match controller:
         case RobustInverseDynamics():
-            return robust_code(controller)
+            return robust_code(controller, simulated=simulated)
         case ComputedTorque():
             return computed_torque_code(controller)
         case PDGravity():

@@ -50,6 +50,18 @@ static double vnorm(int n, const double *a)
     for (i = 0; i < n; ++i) s += a[i] * a[i];
     return sqrt(s);
 }""",
+    "unit_vector": """/* w = ρ z/‖z‖ (eq. 3.26), ρ z/ε inside the boundary layer (eq. 3.41),
+   0 at z = 0 (control.robust.unit_vector_into) */
+static void unit_vector(int n, const double *z, double rho, double z_norm, double epsilon,
+    double *w)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (z_norm >= epsilon && z_norm > 0) w[i] = (rho / z_norm) * z[i];
+        else if (epsilon > 0) w[i] = (rho / epsilon) * z[i];
+        else w[i] = 0.0;
+    }
+}""",
 }
 
 

@@ -68,8 +68,34 @@ def _rho_update(law: object) -> tuple[list[str], list[str], list[tuple[str, str]
     raise ConfigError(f"controller.rho: a {type(law).__name__} cannot be exported")
 
 
-def robust_code(controller: RobustInverseDynamics) -> LawCode:
-    refuse_privileged(controller)
+# V̇ of eq. 3.23 from the plant's true q̈ (``vdot_source = "plant_acceleration"``): a signal
+# of the simulation only, so only the compiled loop asks for it; it defines the function.
+PLANT_ACCELERATION = (
+    "static void plant_acceleration(const double *plant_p, const double q[N], const double dq[N],",
+    "    const double tau[N], double ddq[N]);  /* defined by the simulated loop */",
+)
+PRIVILEGED_VDOT = (
+    "    {",
+    "        /* V̇ at this sample under the torque the current ρ gives (control.robust.robust_law)",
+    "           from the plant's true q̈: the last n entries of ξ̇ = [q̃̇; q̈_d − q̈] */",
+    "        double w0[N], y0[N], tau0[N], acc[N];",
+    "        unit_vector(N, z, rho_prev, z_norm, EPSILON, w0);",
+    "        for (i = 0; i < N; ++i) y0[i] = y_pd[i] + w0[i];",
+    "        matvec(N, N, B, y0, tau0);",
+    "        for (i = 0; i < N; ++i) tau0[i] = tau0[i] + nb[i];",
+    "        plant_acceleration(s->plant, q, dq, tau0, acc);",
+    "        for (i = 0; i < N; ++i) acc[i] = ddq_d[i] - acc[i];",
+    "        Vdot = 2 * (dot(N, xi + N, Qxi) + dot(N, acc, z));",
+    "    }",
+)
+
+
+def robust_code(controller: RobustInverseDynamics, *, simulated: bool = False) -> LawCode:
+    """The law's C; ``simulated``: for the compiled loop, which alone can give V̇ from the
+    plant's acceleration (``export`` refuses that design: no robot measures it)."""
+    privileged = controller.vdot_source == "plant_acceleration"
+    if not simulated:
+        refuse_privileged(controller)
     n = controller.model.n
     rho_consts, rho_body, rho_params = _rho_update(controller.rho_law)
     tau_f = controller.filter_time
@@ -86,7 +112,9 @@ def robust_code(controller: RobustInverseDynamics) -> LawCode:
     vdot = [
         "    Vdot = dt > 0 ? (V - s->V) / dt : 0.0;",
     ]
-    if tau_f > 0:
+    if privileged:
+        vdot = ["    z_norm = vnorm(N, z);", *PRIVILEGED_VDOT]
+    elif tau_f > 0:
         vdot += [
             "    if (dt > 0) {",
             "        /* exact discretisation of τ_f V̇_f' + V̇_f = V̇, V̇ held over the sample */",
@@ -120,12 +148,8 @@ def robust_code(controller: RobustInverseDynamics) -> LawCode:
         *(("    (void)rho_prev;",) if not isinstance(controller.rho_law, AdaptiveRho) else ()),
         *rho_body,
         "    /* w = ρ z/‖z‖ (eq. 3.26), ρ z/ε inside the boundary layer (eq. 3.41), 0 at z = 0 */",
-        "    for (i = 0; i < N; ++i) {",
-        "        if (z_norm >= EPSILON && z_norm > 0) s->w[i] = (rho / z_norm) * z[i];",
-        "        else if (EPSILON > 0) s->w[i] = (rho / EPSILON) * z[i];",
-        "        else s->w[i] = 0.0;",
-        "        y[i] = y_pd[i] + s->w[i];",
-        "    }",
+        "    unit_vector(N, z, rho, z_norm, EPSILON, s->w);",
+        "    for (i = 0; i < N; ++i) y[i] = y_pd[i] + s->w[i];",
         "    matvec(N, N, B, y, tau);            /* τ = B̂ y + n̂ (eq. 3.5) */",
         "    for (i = 0; i < N; ++i) {",
         "        tau[i] = tau[i] + nb[i];",
@@ -161,7 +185,7 @@ def robust_code(controller: RobustInverseDynamics) -> LawCode:
     return LawCode(
         title=f"robust inverse dynamics (§3.2), ρ: {law}",
         equations="eq. 3.20–3.27, 3.34, 3.41",
-        constants=tuple(consts),
+        constants=tuple(consts) + (PLANT_ACCELERATION if privileged and simulated else ()),
         state=(
             "double t_prev;   /* time of the previous sample [s] (NAN before the first) */",
             "double rho;      /* ρ [rad/s²] */",
@@ -169,6 +193,11 @@ def robust_code(controller: RobustInverseDynamics) -> LawCode:
             "double Vdot;     /* the V̇ the ρ law saw (the filter's state) */",
             f"double z[{n}];  /* z = DᵀQξ */",
             f"double w[{n}];  /* the robust term w [rad/s²] */",
+            *(
+                ("const double *plant;  /* the simulated plant's parameters */",)
+                if privileged and simulated
+                else ()
+            ),
         ),
         signals=(
             Signal("rho", 1, "ρ"),
@@ -179,6 +208,6 @@ def robust_code(controller: RobustInverseDynamics) -> LawCode:
         ),
         init=tuple(init),
         step=tuple(step),
-        helpers=("matvec", "matvec_add", "dot", "vnorm"),
+        helpers=("matvec", "matvec_add", "dot", "vnorm", "unit_vector"),
         parameters=tuple(parameters),
     )

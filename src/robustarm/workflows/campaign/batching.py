@@ -18,6 +18,7 @@ diverged, the batch's late-window metrics are NaN (the late window is the last p
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Hashable, Sequence
 from typing import Any
 
@@ -25,7 +26,8 @@ import numpy as np
 
 from robustarm.config.builders import Experiment
 from robustarm.fast.batch import simulate_batch
-from robustarm.fast.packing import PackedController, PackedModel, prepare
+from robustarm.fast.loop import description
+from robustarm.fast.packing import Prepared, prepare
 from robustarm.simulate import run_simulation
 
 Metrics = dict[str, Any]
@@ -35,7 +37,7 @@ def _bytes(*arrays: Any) -> tuple[bytes, ...]:
     return tuple(np.ascontiguousarray(a, dtype=float).tobytes() for a in arrays)
 
 
-def _packed(experiment: Experiment) -> tuple[PackedModel, PackedController] | None:
+def _packed(experiment: Experiment) -> Prepared | None:
     """The compiled loop's plant and controller, or None where the run needs the reference
     loop (sensors and the computation delay are simulate options the batch path lacks)."""
     options = experiment.options
@@ -45,7 +47,7 @@ def _packed(experiment: Experiment) -> tuple[PackedModel, PackedController] | No
     return None if isinstance(packed, str) else packed
 
 
-Packed = tuple[PackedModel, PackedController]
+Packed = Prepared
 
 
 def batch_key(experiment: Experiment) -> Hashable | None:
@@ -60,19 +62,16 @@ def batch_key(experiment: Experiment) -> Hashable | None:
 def _key(experiment: Experiment, packed: Packed | None) -> Hashable | None:
     if packed is None:
         return None
-    plant, c = packed
+    design = _design(experiment.controller)
+    if design is None:
+        return None
+    plant = packed.plant
     options = experiment.options
     return (
         plant.family,
         plant.theta.shape,
-        c.model.theta.shape,
         _bytes(plant.fv, plant.fs),
-        c.kind,
-        c.model.family,
-        _bytes(c.model.fv, c.model.fs, c.Kp, c.Kd, c.Q, c.params),
-        type(c.rho_law),
-        _bytes(*c.rho_law),
-        tuple((type(g), *_bytes(*g)) for g in (c.kp_gain, c.kd_gain)),
+        design,
         # The references are computed from the trajectory's config (a frozen dataclass).
         repr(experiment.config.trajectory),
         tuple(
@@ -80,6 +79,19 @@ def _key(experiment: Experiment, packed: Packed | None) -> Hashable | None:
             for name in ("t_final", "dt_control", "substeps", "divergence_bound")
         ),
     )
+
+
+def _design(controller: Any) -> Hashable | None:
+    """Every number of the law; of its model only the family and size where the batch can vary
+    a closed form's parameters per run (a loop per distinct model), else all of it too."""
+    law = [getattr(controller, f.name) for f in dataclasses.fields(controller)
+           if f.init and f.name != "model"]  # fmt: skip
+    model = controller.model
+    if hasattr(getattr(model, "_kernels", None), "PARAMETER_NAMES"):
+        shown: Any = (type(model).__qualname__, model.theta.shape, model.joint_friction)
+    else:
+        shown = model
+    return description(type(controller).__qualname__, law, shown)
 
 
 def _initial(experiments: Sequence[Experiment], name: str, n: int) -> np.ndarray:
@@ -93,8 +105,8 @@ def _batch_metrics(
     """One simulate_batch call for runs with one batch_key; their metrics, in order."""
     first = experiments[0]
     # The packed parameters: a closed form's theta, or a packed Pinocchio tree.
-    plant_rows = np.stack([plant.theta for plant, _ in packed])
-    model_rows = np.stack([controller.model.theta for _, controller in packed])
+    plant_rows = np.stack([p.plant.theta for p in packed])
+    model_rows = np.stack([p.model.theta for p in packed])
     n = first.plant.n
     options = first.options
     batch = simulate_batch(
@@ -125,7 +137,7 @@ def _batch_metrics(
 def chunk_metrics(experiments: Sequence[Experiment], *, threads: int = 1) -> list[Metrics]:
     """The metrics of every experiment, in order: batched where the compiled engine can.
 
-    threads : numba threads per batch. A campaign's parallelism comes from its executor (one
+    threads : threads per batch. A campaign's parallelism comes from its executor (one
     worker process per core), so one thread per worker avoids oversubscribing the cores.
     """
     groups: dict[Hashable, list[tuple[int, Packed]]] = {}

@@ -1,0 +1,219 @@
+"""The plant's forward dynamics q̈ = B(q)⁻¹(τ − n(q, q̇)) as C, from the same model emitters
+as the controller's model (:mod:`.model_c`).
+
+One function, whatever the family::
+
+    static void plant_forward(const double *plant_p, const double q[N], const double dq[N],
+                              const double tau[N], double ddq[N]);
+
+``plant_p`` holds the plant's parameters that a batch varies (one row per run), so a campaign of
+perturbed plants is one compiled loop fed different rows; what no run varies is folded into
+the code as literals. Per family:
+
+- closed forms (the seed's two-link arm, the SCARA): their own kernels traced through sympy
+  (:mod:`.closed_form_c`) with every parameter read from ``plant_p`` (``theta`` order); then
+  B q̈ = τ − (C q̇ + F + g) solved by Cramer's rule (n = 2) or a Cholesky factorisation, as the
+  reference loop's ``np.linalg.solve`` does to rounding;
+- rigid-body trees: the articulated-body algorithm of
+  :mod:`robustarm.models.tree.recursions.rigid_body` taped (:mod:`.tape`) with the packed
+  tree's varying entries as inputs ``plant_p[k]`` (the ABA is O(n) and what Pinocchio's ``aba``
+  computes), on τ − F(q̇);
+- Lagrangian chains: their sympy B, C, g with every number folded (no entry can vary).
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from robustarm.codegen.model_c import c_number, friction_function
+from robustarm.codegen.tape import Tape, straight_line
+from robustarm.models.closed_form.assemble import PackedKernelMethods
+from robustarm.models.tree.recursions import rigid_body
+from robustarm.resources import ConfigError
+
+
+@dataclass(frozen=True)
+class PlantCode:
+    """``plant_forward`` and its helpers; ``theta`` the packed parameters plant_p indexes
+    (``varying`` of them are read at run time, in that order)."""
+
+    text: str
+    theta: np.ndarray
+    varying: tuple[int, ...]
+
+
+SOLVE = """static void plant_solve(const double B[N * N], double x[N])
+{
+    /* x = B⁻¹ x for B symmetric positive definite, in place */
+#if N == 2
+    /* Cramer's rule, as the compiled engine always did for the two-link arm */
+    const double det = B[0] * B[3] - B[1] * B[2];
+    const double r0 = x[0], r1 = x[1];
+    x[0] = (B[3] * r0 - B[1] * r1) / det;
+    x[1] = (B[0] * r1 - B[2] * r0) / det;
+#else
+    /* B = L Lᵀ, then forward and back substitution */
+    double L[N * N];
+    int i, j, k;
+    for (j = 0; j < N; ++j) {
+        double s = B[j * N + j];
+        for (k = 0; k < j; ++k) s -= L[j * N + k] * L[j * N + k];
+        L[j * N + j] = sqrt(s);
+        for (i = j + 1; i < N; ++i) {
+            double r = B[i * N + j];
+            for (k = 0; k < j; ++k) r -= L[i * N + k] * L[j * N + k];
+            L[i * N + j] = r / L[j * N + j];
+        }
+    }
+    for (i = 0; i < N; ++i) {
+        double s = x[i];
+        for (k = 0; k < i; ++k) s -= L[i * N + k] * x[k];
+        x[i] = s / L[i * N + i];
+    }
+    for (i = N - 1; i >= 0; --i) {
+        double s = x[i];
+        for (k = i + 1; k < N; ++k) s -= L[k * N + i] * x[k];
+        x[i] = s / L[i * N + i];
+    }
+#endif
+}"""
+
+FORWARD_BY_SOLVE = """static void plant_forward(const double *plant_p, const double q[N],
+    const double dq[N], const double tau[N], double ddq[N])
+{
+    /* q̈ = B⁻¹(τ − (C q̇ + F + g)), the sums in the order of models.base */
+    double B[N * N], C[N * N], g[N], f[N];
+    int i, j;
+    (void)plant_p;
+    plant_mass(plant_p, q, B);
+    plant_coriolis(plant_p, q, dq, C);
+    plant_gravity(plant_p, q, g);
+    plant_friction(dq, f);
+    for (i = 0; i < N; ++i) {
+        double s = 0.0;
+        for (j = 0; j < N; ++j) s += C[i * N + j] * dq[j];
+        ddq[i] = tau[i] - ((s + f[i]) + g[i]);
+    }
+    plant_solve(B, ddq);
+}"""
+
+
+# The head of a plant function, where P may go unread (the arm's g reads no length, say).
+UNUSED_P = r"(static void plant_\w+\(const double \*plant_p, [^)]*\)\n\{\n)"
+
+
+def _as_plant(text: str) -> str:
+    """A controller-model function (``model_*``) as the plant's (``plant_*``), reading P."""
+    text = re.sub(
+        r"static void model_(\w+)\(", r"static void plant_\1(const double *plant_p, ", text
+    )
+    text = re.sub(r"\bmodel_(\w+)\(", r"plant_\1(plant_p, ", text)
+    # friction takes no parameters from P (a batch shares the plant's friction)
+    text = text.replace("static void plant_friction(const double *plant_p, ", "static void "
+                        "plant_friction(")  # fmt: skip
+    text = text.replace("plant_friction(plant_p, ", "plant_friction(")
+    return text
+
+
+def _closed_form(model: PackedKernelMethods, varying: tuple[int, ...]) -> PlantCode:
+    from robustarm.codegen.closed_form_c import closed_form_code
+
+    code = closed_form_code(model, regressor=False)
+    names = tuple(model._kernels.PARAMETER_NAMES)
+    theta = np.asarray(model.theta, dtype=float)
+    wanted = ("model_mass", "model_coriolis", "model_gravity")
+    texts = [_as_plant(t) for name, t in code.functions if name in wanted]
+    position = {k: i for i, k in enumerate(varying)}
+    body = "\n\n".join(texts)
+    for k, name in enumerate(names):
+        value = f"plant_p[{position[k]}]" if k in position else f"({c_number(theta[k])})"
+        body = re.sub(rf"\bP_{re.escape(name)}\b", value, body)
+    # a function that reads no P still takes it, for one signature per family
+    body = re.sub(UNUSED_P, r"\1    (void)plant_p;\n", body)
+    n = int(model.n)  # type: ignore[attr-defined]
+    friction = friction_function(model, n).replace("model_friction", "plant_friction")
+    text = "\n\n".join([friction, body, SOLVE, FORWARD_BY_SOLVE])
+    return PlantCode(text, theta, varying)
+
+
+def _tree(model: Any, varying: tuple[int, ...]) -> PlantCode:
+    from robustarm.models.tree.recursions.tree_pack import pack_tree
+
+    theta = pack_tree(model.tree)
+    if isinstance(theta, str):
+        raise ConfigError(f"plant: the tree cannot be compiled: {theta}")
+    n = int(model.n)
+    tape = Tape()
+    symbolic = np.array(theta, dtype=object)
+    for k, value in zip(varying, tape.inputs("plant_p", len(varying)), strict=True):
+        symbolic[k] = value
+    q, dq, f = (np.array(tape.inputs(a, n), dtype=object) for a in ("q", "dq", "f"))
+    work = np.zeros((rigid_body.WORK_ROWS, n), dtype=object)
+    out = np.zeros(n, dtype=object)
+    try:
+        rigid_body.aba_into(symbolic, q, dq, f, out, work)
+    except TypeError as error:  # the recursion branched on a varying entry (its structure)
+        raise ConfigError(
+            f"plant: a batch varies the tree's structure, not only numbers: {error}"
+        ) from None
+    body = straight_line(tape, [(f"ddq[{i}]", x) for i, x in enumerate(out)])
+    reads = "\n".join(body)
+    unused = [f"    (void){a};" for a in ("plant_p", "q", "dq") if f"{a}[" not in reads]
+    friction = friction_function(model, n).replace("model_friction", "plant_friction")
+    forward = "\n".join([
+        "static void plant_aba(const double *plant_p, const double q[N], const double dq[N],",
+        "    const double f[N], double ddq[N])",
+        "{",
+        "    /* the articulated-body algorithm (rigid_body.aba_into), taped */",
+        *unused,
+        *body,
+        "}",
+        "",
+        "static void plant_forward(const double *plant_p, const double q[N], const double dq[N],",
+        "    const double tau[N], double ddq[N])",
+        "{",
+        "    double f[N];",
+        "    int i;",
+        "    plant_friction(dq, f);",
+        "    for (i = 0; i < N; ++i) f[i] = tau[i] - f[i];  /* τ − F(q̇), as PinocchioModel */",
+        "    plant_aba(plant_p, q, dq, f, ddq);",
+        "}",
+    ])  # fmt: skip
+    return PlantCode("\n\n".join([friction, forward]), np.asarray(theta, dtype=float), varying)
+
+
+def _chain(model: Any, varying: tuple[int, ...]) -> PlantCode:
+    from robustarm.codegen.lagrange_c import lagrange_code
+
+    if varying:
+        raise ConfigError("plant: a Lagrangian chain's parameters cannot vary within a batch")
+    code = lagrange_code(model, regressor=False)
+    wanted = ("model_mass", "model_coriolis", "model_gravity")
+    texts = [_as_plant(t) for name, t in code.functions if name in wanted]
+    body = re.sub(UNUSED_P, r"\1    (void)plant_p;\n", "\n\n".join(texts))
+    friction = friction_function(model, model.n).replace("model_friction", "plant_friction")
+    text = "\n\n".join([friction, body, SOLVE, FORWARD_BY_SOLVE])
+    return PlantCode(text, np.zeros(0), ())
+
+
+def plant_code(model: Any, varying: tuple[int, ...] = ()) -> PlantCode:
+    """``plant_forward`` of ``model``; ``varying``: the entries of its packed parameters a
+    batch varies (read from plant_p at run time). ConfigError where a family has no C form."""
+    from robustarm.models.lagrange import LagrangianChain
+
+    if isinstance(model, PackedKernelMethods):
+        return _closed_form(model, varying)
+    if isinstance(model, LagrangianChain):
+        return _chain(model, varying)
+    trees = sys.modules.get("robustarm.models.tree.model")
+    if trees is not None and isinstance(model, trees.PinocchioModel):
+        return _tree(model, varying)
+    raise ConfigError(f"plant: a {type(model).__name__} has no C form")
+
+
+__all__ = ["PlantCode", "plant_code"]

@@ -1,0 +1,232 @@
+"""One compiled loop: a controller design on a plant family, built from generated C and loaded.
+
+:func:`compiled_loop` generates the controller's library (:mod:`robustarm.codegen.controller`,
+the text ``export`` writes), the plant's forward dynamics with the entries a batch varies as
+run-time inputs (:mod:`robustarm.codegen.plant_c`) and the loop around them
+(:mod:`.loop_c`), builds them (:mod:`.toolchain`) and returns a :class:`CompiledLoop` whose
+:meth:`~CompiledLoop.run` runs a batch over threads. Generating C takes sympy or the tape
+(milliseconds to seconds), so what it was generated from is remembered: in this process by
+value, across processes by a *description* of the inputs (every number of the design and the
+plant, robustarm's version and the generator's own source files) that names the built loop.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import hashlib
+import inspect
+import os
+from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robustarm import codegen
+from robustarm.codegen.controller import controller_library
+from robustarm.codegen.plant_c import plant_code
+from robustarm.codegen.source import Provenance
+from robustarm.fast import loop_c, toolchain
+from robustarm.types import Array, Index
+
+PREFIX = "loop"  # the controller's C prefix inside a loop (its functions are loop_step, …)
+PROVENANCE = Provenance(experiment="robustarm's compiled loop", version="", date="",
+                        dt_control=0.0)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class CompiledLoop:
+    """A built loop: ``run`` fills a batch's arrays; ``log_size`` doubles per logged sample of
+    the law; ``varying`` the plant's packed entries read per run; ``folder`` its sources."""
+
+    library: ctypes.CDLL
+    n: int
+    log_size: int
+    varying: tuple[int, ...]
+    folder: Path
+    controller_source: str
+
+    def run(self, P: Array, x: Array, refs: Array, *, dt: float, substeps: int, bound: float,
+            log_every: int, rows: int, late_start: float, tolerance: float, series: Array,
+            signals: Array, acc: Array, threads: int = 1) -> tuple[Index, Array]:  # fmt: skip
+        """Run every row of the batch; (outcome, rho_final) per run. The arrays are C-ordered
+        float64: P (B, len(varying)), x (B, 2n) overwritten with the last states, refs
+        (3, steps + 1, n), series (B, 3, rows, n), signals (B, log_size, rows), acc
+        (B, RUNNING_ROWS, n). Threads split the batch; ctypes lets go of the GIL meanwhile."""
+        B = x.shape[0]
+        steps = refs.shape[1] - 1
+        outcome = np.zeros(B, dtype=np.int64)
+        rho_final = np.zeros(B)
+        for a in (P, x, refs, series, signals, acc):
+            if a.dtype != np.float64 or not a.flags.c_contiguous:
+                raise ValueError("the compiled loop takes C-ordered float64 arrays")
+        function = getattr(self.library, loop_c.ENTRY)
+        function.restype = None
+        L, D = ctypes.c_long, ctypes.c_double
+        pointer = ctypes.c_void_p
+
+        def call(b0: int, b1: int) -> None:
+            function(
+                L(b0), L(b1), L(P.shape[1] if P.ndim == 2 else 0), pointer(P.ctypes.data),
+                pointer(x.ctypes.data), pointer(refs.ctypes.data), L(steps), D(dt), L(substeps),
+                D(bound), L(log_every), L(rows), D(late_start), D(tolerance),
+                pointer(series.ctypes.data), pointer(signals.ctypes.data),
+                pointer(acc.ctypes.data), pointer(outcome.ctypes.data),
+                pointer(rho_final.ctypes.data), ctypes.c_int(1),
+            )  # fmt: skip
+
+        threads = max(1, min(int(threads), B))
+        if threads == 1:
+            call(0, B)
+        else:
+            edges = np.linspace(0, B, threads + 1).astype(int)
+            with ThreadPoolExecutor(threads) as pool:
+                list(pool.map(call, edges[:-1], edges[1:]))
+        return outcome, rho_final
+
+
+# -- descriptions: what a loop was generated from, without generating it -------------------
+
+
+def _generator_files() -> list[Path]:
+    """The sources whose text makes the C: the generator, the loop, the models' kernels."""
+    from robustarm import kernels, metrics, options
+    from robustarm.models import closed_form
+    from robustarm.models.tree import recursions
+
+    roots = [codegen, closed_form, recursions]
+    files = [Path(inspect.getsourcefile(m) or "").parent for m in roots]
+    paths = [p for folder in files for p in sorted(folder.rglob("*.py"))]
+    modules = (loop_c, kernels, metrics, options)
+    return paths + [Path(inspect.getsourcefile(m) or "") for m in modules]
+
+
+_GENERATOR: list[str] = []
+
+
+def _generator_stamp() -> str:
+    if not _GENERATOR:
+        digest = hashlib.sha256()
+        for path in _generator_files():
+            digest.update(path.name.encode() + path.read_bytes())
+        _GENERATOR.append(digest.hexdigest())
+    return _GENERATOR[0]
+
+
+def _describe(obj: Any, out: list[bytes], depth: int = 0) -> None:
+    """Every number and name of ``obj`` into ``out`` (ValueError where one is not data)."""
+    if depth > 40:
+        raise ValueError("too deep to describe")
+    if obj is None or isinstance(obj, bool | int | float | str):
+        out.append(f"{type(obj).__name__}:{obj!r}".encode())
+    elif isinstance(obj, np.ndarray):
+        out.append(f"array{obj.dtype}{obj.shape}".encode())
+        out.append(np.ascontiguousarray(obj).tobytes())
+    elif isinstance(obj, tuple | list):
+        out.append(f"seq{len(obj)}".encode())
+        for item in obj:
+            _describe(item, out, depth + 1)
+    elif isinstance(obj, dict):
+        out.append(f"dict{len(obj)}".encode())
+        for key in sorted(obj, key=repr):
+            _describe(key, out, depth + 1)
+            _describe(obj[key], out, depth + 1)
+    elif type(obj).__name__ == "PinocchioModel":  # a pinocchio.Model inside: its packed form
+        from robustarm.models.tree.recursions.tree_pack import pack_tree
+
+        packed = pack_tree(obj.tree)
+        if isinstance(packed, str):
+            raise ValueError(packed)
+        out.append(b"PinocchioModel")
+        _describe((packed, obj.joint_friction, tuple(obj.joint_names)), out, depth + 1)
+    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        out.append(type(obj).__qualname__.encode())
+        for f in dataclasses.fields(obj):
+            if f.init:
+                _describe(getattr(obj, f.name), out, depth + 1)
+    else:
+        raise ValueError(f"a {type(obj).__name__} is not plain data")
+
+
+def description(*parts: Any) -> str | None:
+    """A hash of every number in ``parts`` and of the generator, or None where some part is
+    not plain data (then the loop is generated to be found: its key is its text)."""
+    out: list[bytes] = [_generator_stamp().encode()]
+    try:
+        _describe(parts, out)
+    except ValueError:
+        return None
+    digest = hashlib.sha256()
+    for chunk in out:
+        digest.update(len(chunk).to_bytes(8, "little") + chunk)
+    return digest.hexdigest()[:32]
+
+
+# -- building ---------------------------------------------------------------------------------
+
+_LOADED: dict[str, CompiledLoop] = {}
+
+
+def _index(name: str) -> Path:
+    return toolchain.cache_root() / "index" / name
+
+
+def _load(folder: Path, n: int, varying: tuple[int, ...]) -> CompiledLoop:
+    meta = (folder / "loop.meta").read_text(encoding="utf-8").split()
+    log_size = int(meta[0])
+    source = (folder / f"{PREFIX}_controller.c").read_text(encoding="utf-8")
+    library = toolchain.load(folder / toolchain.LIBRARY)
+    return CompiledLoop(library, n, log_size, varying, folder, source)
+
+
+def compiled_loop(plant_model: Any, controller: Any, varying: Iterable[int] = ()) -> CompiledLoop:
+    """The loop of ``controller`` on a plant of ``plant_model``'s family, the packed entries
+    ``varying`` read per run (the others folded from ``plant_model``). Raises ConfigError
+    where the generator has no C for a part, CompilerMissingError where no compiler is found."""
+    varying = tuple(int(k) for k in varying)
+    name = description(plant_model, controller, varying)
+    if name is not None and name in _LOADED:
+        return _LOADED[name]
+    if name is not None:
+        with_index = _index(name)
+        if with_index.is_file():
+            folder = Path(with_index.read_text(encoding="utf-8").strip())
+            if (folder / toolchain.LIBRARY).is_file():
+                loop = _load(folder, plant_model.n, varying)
+                _LOADED[name] = loop
+                return loop
+    lib = controller_library(controller, PREFIX, PROVENANCE, simulated=True)
+    privileged = getattr(controller, "vdot_source", "") == "plant_acceleration"
+    plant = plant_code(plant_model, varying)
+    names = lib.log_names
+    rho = names.index("rho") if "rho" in names else None
+    log_size = len(names)
+    unit = loop_c.loop_source(lib, plant.text, privileged=privileged, rho_index=rho)
+    files = {
+        lib.header_name: lib.header,
+        lib.source_name: lib.source,
+        "loop.c": unit,
+        "loop.meta": f"{log_size}\n",
+    }
+    path = toolchain.build(files, "loop.c")
+    loop = CompiledLoop(toolchain.load(path), plant_model.n, log_size, varying, path.parent,
+                        lib.source)  # fmt: skip
+    if name is not None:
+        _record(name, path.parent)
+        _LOADED[name] = loop
+    return loop
+
+
+def _record(name: str, folder: Path) -> None:
+    """Remember which built loop a description names (atomically: readers see all or none)."""
+    index = _index(name)
+    index.parent.mkdir(parents=True, exist_ok=True)
+    temporary = index.with_name(f".{index.name}.{os.getpid()}")
+    temporary.write_text(str(folder), encoding="utf-8")
+    os.replace(temporary, index)
+
+
+__all__ = ["CompiledLoop", "compiled_loop", "description"]
