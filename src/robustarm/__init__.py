@@ -12,7 +12,7 @@ The public API, in the order a study uses it::
     result.metrics()["late_max_error"]
 
 The names are loaded on first use (:mod:`robustarm.lazy`), so ``import robustarm`` and the
-command line's ``--help`` do not pay for matplotlib, scipy, Pinocchio and numba up front.
+command line's ``--help`` do not pay for matplotlib, scipy, Pinocchio and sympy up front.
 """
 
 from __future__ import annotations

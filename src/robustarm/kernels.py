@@ -1,25 +1,26 @@
 """Markers for the arithmetic that both engines run, and the small array primitives it uses.
 
-robustarm keeps one implementation of each model and each control law. Their arithmetic lives in
-plain Python functions marked :func:`kernel`: NumPy runs them as they are (the readable objects
-call them) and :mod:`robustarm.fast.compiled` compiles *the same functions* with numba for the
-compiled loop. A kernel's body therefore sticks to what both can run: scalar arithmetic,
+robustarm keeps one implementation of each model's arithmetic in plain Python functions marked
+:func:`kernel`: NumPy runs them as they are (the readable objects call them), and the C
+generator (:mod:`robustarm.codegen`) runs the models' kernels on symbols (closed forms, through
+sympy) or on recorded values (the tree recursions, :mod:`robustarm.codegen.tape`) to print the
+compiled loop's C. A kernel's body therefore sticks to straight arithmetic: scalar arithmetic,
 ``np.cos``/``np.sqrt``-style functions, indexing ``x[i]``, writes into output arrays
 (``out[i, j] = ...``), ``for i in range(x.shape[0])`` loops, and calls to other kernels and to
-the primitives below.
+the primitives below. The laws' kernels are the reference loop's; their C is written by the
+law emitters of :mod:`robustarm.codegen.laws`, step for step (the export check and the golden
+record hold the two together; generating those from the kernels too is the next step).
 
 Two other kinds of function sit at the edges of a kernel:
 
 * **primitives** (``sub_into``, ``matvec_into``, ``dot``, ...) have a vectorised NumPy body for
-  the reference path and an explicit loop (:func:`compiled_as`) that numba compiles instead, so
-  the compiled loop allocates nothing per tick. Both compute the same sums in the same order;
-  only the last bits of a BLAS call may differ.
+  the reference path and an explicit loop (:func:`compiled_as`) that sums in the order the C
+  helpers of :mod:`robustarm.codegen.laws.common` do; only the last bits of a BLAS call may
+  differ.
 * **boundaries** (:func:`boundary`) are where a kernel reaches a model, a plant or a ρ law. On
   the reference path they call the object (``Model`` methods, the ``plant_acceleration``
-  oracle, ``RhoLaw.update``); in the compiled loop :mod:`robustarm.fast.compiled` substitutes an
-  implementation over packed parameter arrays that calls the models' own kernels.
-
-Nothing here imports numba: the reference path never needs it.
+  oracle, ``RhoLaw.update``); in the compiled loop they are the generated model functions
+  (``model_mass``, ``plant_forward``, …).
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ KERNELS: list[Callable[..., Any]] = []
 """Every function whose body the compiled engine compiles as it is."""
 
 COMPILED_AS: dict[Callable[..., Any], Callable[..., Any]] = {}
-"""Primitive -> the loop numba compiles in its place."""
+"""Primitive -> its explicit loop (the order the C sums in)."""
 
 BOUNDARIES: dict[str, Callable[..., Any]] = {}
 """Boundary name -> the reference (object-calling) function; robustarm.fast substitutes each."""

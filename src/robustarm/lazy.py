@@ -2,7 +2,7 @@
 
 A face lists each public name with the module that defines it and calls :func:`lazy_face`;
 ``import robustarm`` then costs milliseconds instead of importing matplotlib, scipy, Pinocchio
-and numba, and each name is imported when first read. The face keeps its eager imports under
+and sympy, and each name is imported when first read. The face keeps its eager imports under
 ``if TYPE_CHECKING:`` for type checkers (a test checks the two lists agree).
 """
 

@@ -6,9 +6,10 @@ integrated by fixed-step RK4 with ``substeps`` steps per period.
 
 Two engines run this loop. The *reference* engine below is plain Python over the model and
 controller objects and runs anything that follows the protocols. The *compiled* engine
-(:mod:`robustarm.fast`) runs the same kernels — the models' and laws' own arithmetic, compiled
-by numba — for the closed-form models and the built-in controllers; ``engine="auto"`` (the
-default) takes it whenever it can and gives the same Result to rounding.
+(:mod:`robustarm.fast`) is this loop generated as C around the controller's library that
+``robustarm export`` writes, compiled once per content hash; ``engine="auto"`` (the default)
+takes it whenever it can (a C compiler found, every part with a C form) and gives the same
+Result to rounding.
 
 Real-hardware conditions (docs/conditions.md) run in the reference loop only: sensors (noise,
 quantization, differenced velocity), a one-sample computation delay, and the plant's actuator
@@ -150,9 +151,9 @@ def simulate(
     with t of shape (T,)).
 
     engine : ``"auto"`` runs compiled when :func:`robustarm.fast.compiled_support` accepts the
-    plant and controller (closed-form models and Pinocchio trees of revolute and prismatic
-    joints; ComputedTorque, RobustInverseDynamics, PDPlus; numba installed) and the reference
-    loop otherwise; ``"compiled"`` insists (ValueError if it
+    plant and controller (closed-form models, Lagrangian chains and Pinocchio trees of revolute
+    and prismatic joints; every law ``export`` writes; a C compiler on the machine) and the
+    reference loop otherwise; ``"compiled"`` insists (ValueError if it
     cannot); ``"reference"`` always runs the Python loop.
 
     sensors : what the controller reads instead of the true q, q̇ (default: the true state);

@@ -68,7 +68,7 @@ def test_a_fresh_process_loads_the_built_loop_without_generating_it(cache: Path)
         from robustarm.fast import loop
         def refuse(*a, **k):
             raise AssertionError("generated again")
-        loop.controller_library = refuse
+        generator.controller_library = refuse
         wrong = TwoLinkArm().replace(a1=0.5, a2=0.7)
         design = RobustInverseDynamics(wrong, [49, 68], [15, 28], AdaptiveRho(1000.0),
                                        epsilon=0.07, vdot_source="difference")

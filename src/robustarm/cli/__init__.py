@@ -93,7 +93,7 @@ def command() -> None:
     """The ``robustarm`` console script (and ``python -m robustarm``): :func:`main`, then exit.
 
     The objects the command made are frozen out of the interpreter's last garbage collections
-    first: at exit they would be walked for nothing, numba's type registry alone ~0.3 s here.
+    first: at exit they would be walked for nothing (numba's type registry alone was ~0.3 s).
 
     A reader of stdout that goes away (``robustarm run … | head -3``) ends the command quietly
     with status 141, as SIGPIPE ends other tools: what was written by then stays written (run

@@ -58,7 +58,7 @@ def register(subparsers: Any) -> None:
         "--timeout", type=float, metavar="S", help="stop starting trials after S seconds"
     )
     parser.add_argument(
-        "--threads", type=int, metavar="N", help="numba threads a batch (default: every core)"
+        "--threads", type=int, metavar="N", help="threads a batch (default: every core)"
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.add_argument(

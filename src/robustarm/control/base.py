@@ -39,8 +39,9 @@ Checklists (docs/design.md has the same, with the reasons)
    without being told (shapes, finiteness, determinism, frozen state, replay from a logged
    state, the table's round trip through a file).
 
-A new law runs in the reference engine (``engine="auto"`` falls back by itself); a compiled
-form is a later, separate step in ``fast/packing.py`` and ``fast/compiled.py``.
+A new law runs in the reference engine (``engine="auto"`` falls back by itself); its compiled
+form is its C emitter in ``codegen/laws/`` (the same text ``export`` writes), registered in
+``codegen/laws/__init__.py`` and listed in ``fast/packing.py``.
 
 **A model family**: ``models/<family>/`` with an ``__init__.py`` that names its public API; a
 class that follows :class:`~robustarm.models.base.Model` (C in the Christoffel form, parameters a

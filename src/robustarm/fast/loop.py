@@ -26,15 +26,13 @@ from typing import Any
 import numpy as np
 
 from robustarm import codegen
-from robustarm.codegen.controller import controller_library
-from robustarm.codegen.plant_c import plant_code
-from robustarm.codegen.source import Provenance
 from robustarm.fast import loop_c, toolchain
 from robustarm.types import Array, Index
 
 PREFIX = "loop"  # the controller's C prefix inside a loop (its functions are loop_step, …)
-PROVENANCE = Provenance(experiment="robustarm's compiled loop", version="", date="",
-                        dt_control=0.0)  # fmt: skip
+# The provenance comment of a loop's controller library: the one part of its text that differs
+# from the file ``export`` writes (which names the experiment, the version and the date).
+PROVENANCE = {"experiment": "robustarm's compiled loop", "version": "", "date": "", "dt_control": 0.0}
 
 
 @dataclass(frozen=True)
@@ -198,7 +196,12 @@ def compiled_loop(plant_model: Any, controller: Any, varying: Iterable[int] = ()
                 loop = _load(folder, plant_model.n, varying)
                 _LOADED[name] = loop
                 return loop
-    lib = controller_library(controller, PREFIX, PROVENANCE, simulated=True)
+    # The generator imports sympy (0.3 s): only where a loop is generated, never to load one.
+    from robustarm.codegen.controller import controller_library
+    from robustarm.codegen.plant_c import plant_code
+    from robustarm.codegen.source import Provenance
+
+    lib = controller_library(controller, PREFIX, Provenance(**PROVENANCE), simulated=True)
     privileged = getattr(controller, "vdot_source", "") == "plant_acceleration"
     plant = plant_code(plant_model, varying)
     names = lib.log_names

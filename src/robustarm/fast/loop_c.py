@@ -21,7 +21,8 @@ Python kernels it mirrors (named above); the tests hold the two to the golden re
 
 from __future__ import annotations
 
-from robustarm.codegen.source import Library
+from typing import TYPE_CHECKING
+
 from robustarm.metrics import (
     ACC_EFFORT,
     ACC_FINAL,
@@ -36,6 +37,9 @@ from robustarm.metrics import (
     RUNNING_ROWS,
 )
 from robustarm.options import BOUND_EXCEEDED, OK, STATE_NOT_FINITE, TORQUE_NOT_FINITE
+
+if TYPE_CHECKING:  # the generator imports sympy: not for loading a built loop
+    from robustarm.codegen.source import Library
 
 ENTRY = "robustarm_runs"
 

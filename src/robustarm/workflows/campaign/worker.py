@@ -62,8 +62,8 @@ def compile_loops(campaign: Campaign) -> int:
     """Compile, here and once, the compiled loops the campaign's workers will load: the first
     run of each variant, two samples long. Returns how many runs that took.
 
-    Workers on this machine read numba's disk cache; without this, each of N workers compiled
-    the same loop at the same time on a cold cache (N times the CPU and the memory).
+    Workers on this machine load the built loop from the user's cache; without this, each of N
+    workers generated and compiled the same loop at the same time on a cold cache.
     """
     firsts: dict[str, int] = {}
     for point in campaign.points:

@@ -80,7 +80,7 @@ def tune(
     """Run the tuning's study into ``out`` and write its outputs (``tuning``: a loaded
     :class:`Tuning`, or a tuning file's path, loaded and checked first).
 
-    resume : continue (or join) the study in ``out``; threads : numba threads a batch (default:
+    resume : continue (or join) the study in ``out``; threads : threads a batch (default:
     every core); trials / timeout : override the file's budget (a resumed study's budget may
     grow this way); cluster : a Dask scheduler's address, whose workers score the trials
     (:mod:`robustarm.workflows.tune.cluster`; checked before DIR is made).

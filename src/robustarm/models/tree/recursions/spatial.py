@@ -3,8 +3,8 @@
 The helpers of :mod:`robustarm.models.tree.recursions.rigid_body` (where the conventions are
 described): 3-vector
 and 3×3 arithmetic on scalars, a joint's placement, motions and forces carried between a body's
-frame and its parent's, inertias times motions and carried to the parent. Kernels (numba
-compiles them into the loop; they allocate nothing), and the index constants of ``theta``
+frame and its parent's, inertias times motions and carried to the parent. Kernels (taped into
+the generated C; they allocate nothing), and the index constants of ``theta``
 (:func:`robustarm.models.tree.recursions.tree_pack.pack_tree`) and of ``work`` (column i: body i).
 """
 

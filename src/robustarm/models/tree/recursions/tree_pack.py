@@ -1,8 +1,8 @@
 """Pack a Pinocchio tree into the flat parameter array of
 :mod:`robustarm.models.tree.recursions.rigid_body`.
 
-The compiled loop's model spec is ``(kind, theta, fv, fs)`` with theta one float64 array, so a
-tree's structure goes into theta too (integers stored as floats). Layout, for n joints (joint i
+The recursions read one float64 array, theta, so a tree's structure goes into it too (integers
+stored as floats); a batch's varying entries of it are the compiled loop's per-run inputs. Layout, for n joints (joint i
 of the array is Pinocchio's joint i + 1; parents come before children, as Pinocchio orders them):
 
 ====================  ======  ===========================================================
@@ -19,7 +19,7 @@ armature              n       rotor inertia on B's diagonal (Pinocchio's ``model
 gravity               6       Pinocchio's ``model.gravity`` (linear, angular)
 ====================  ======  ===========================================================
 
-Importing this module needs neither numba nor Pinocchio (a ``pinocchio.Model`` is read through
+Importing this module does not need Pinocchio (a ``pinocchio.Model`` is read through
 its attributes).
 """
 
