@@ -88,6 +88,7 @@ nav:
       - Identification: identification.md
       - Tuning a controller: tuning.md
       - Exporting a controller: export.md
+      - The compiled engine: engine.md
       - Notebooks: notebooks.md
   - Reference:
       - Command line: reference/cli.md

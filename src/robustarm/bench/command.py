@@ -2,8 +2,8 @@
 
 Run as a user runs it (``python -m robustarm run``, a fresh process each time). The full bench
 runs it on a copy of the installed package in a temporary folder, byte-compiled as pip installs
-it, with its own empty numba cache: the first run compiles its loop (a fresh install), the next
-ones find it cached (warm), and after a comment is appended to the copy's ``control/robust.py``
+it, with its own empty compile cache: the first run builds its loop (a fresh install), the next
+ones find it cached (warm), and after a comment is appended to the copy's ``codegen/laws/robust.py``
 the next run compiles again the loops that use that file; nothing of the user's cache or package
 is touched. ``--quick`` times the warm command only, on the installed package and its cache
 (after one run that fills the cache if need be).
@@ -32,7 +32,7 @@ def _run_command(root: Path | None, out: Path) -> float:
     """Seconds for one ``robustarm run`` in a fresh process (of the copy in ``root``, if given)."""
     env = dict(os.environ)
     if root is not None:
-        env |= {"PYTHONPATH": str(root), "NUMBA_CACHE_DIR": str(root / "numba-cache")}
+        env |= {"PYTHONPATH": str(root), "ROBUSTARM_CACHE": str(root / "loop-cache")}
     start = time.perf_counter()
     subprocess.run(
         [sys.executable, "-m", "robustarm", "run", EXPERIMENT, "--out", str(out), "--force"],
@@ -59,14 +59,14 @@ def bench_command(quick: bool) -> list[Row]:
         out = root / "run"
         cold = _run_command(root, out)
         warm = [_run_command(root, out) for _ in range(5)]
-        with (package / "control" / "robust.py").open("a", encoding="utf-8") as f:
+        with (package / "codegen" / "laws" / "robust.py").open("a", encoding="utf-8") as f:
             f.write("# an edit: the loops that use this file compile again\n")
         edited = _run_command(root, out)
     return [
         Row("5 command", f"{case}, first run, empty compile cache", cold, "", "s",
             goal="< 15 s", met=cold < 15),
-        Row("5 command", f"{case}, after editing control/robust.py", edited, "", "s",
-            goal="< 20 s", met=edited < 20),
+        Row("5 command", f"{case}, after editing codegen/laws/robust.py (the law's C)", edited,
+            "", "s", goal="< 20 s", met=edited < 20),
         _warm_row(case, warm),
     ]  # fmt: skip
 

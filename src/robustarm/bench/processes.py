@@ -85,7 +85,7 @@ def bench_startup(quick: bool) -> list[Row]:
     ]
     if not quick:
         with tempfile.TemporaryDirectory() as cache:
-            cold = [float(x) for x in _python(_FIRST_RUN, {"NUMBA_CACHE_DIR": cache}).split()]
+            cold = [float(x) for x in _python(_FIRST_RUN, {"ROBUSTARM_CACHE": cache}).split()]
         rows += [
             Row("5 start-up", "cold compile: first run, empty cache", cold[1] * 1e3, "", "ms"),
             Row("5 start-up", "cold compile: first batch (parallel loop)", cold[2] * 1e3, "", "ms"),

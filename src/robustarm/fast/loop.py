@@ -32,7 +32,12 @@ from robustarm.types import Array, Index
 PREFIX = "loop"  # the controller's C prefix inside a loop (its functions are loop_step, …)
 # The provenance comment of a loop's controller library: the one part of its text that differs
 # from the file ``export`` writes (which names the experiment, the version and the date).
-PROVENANCE = {"experiment": "robustarm's compiled loop", "version": "", "date": "", "dt_control": 0.0}
+PROVENANCE = {
+    "experiment": "robustarm's compiled loop",
+    "version": "",
+    "date": "",
+    "dt_control": 0.0,
+}
 
 
 @dataclass(frozen=True)

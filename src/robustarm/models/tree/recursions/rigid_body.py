@@ -21,11 +21,10 @@ the frame's origin (xx, xy, xz, yy, yz, zz), so that sums and frame changes need
 
 Every function is a :func:`~robustarm.kernels.kernel`: plain Python that the tape
 (:mod:`robustarm.codegen.tape`) runs once on recorded values to print straight-line C for the
-compiled loop and ``export`` (the reference path never runs them: it calls Pinocchio). They allocate nothing; per-body
-quantities live in ``work``, at least (:data:`WORK_ROWS`, n): column i holds body i's, one row
-per component (the ``W_*`` rows of :mod:`robustarm.models.tree.recursions.spatial`), so the
-compiled loop's own
-work array serves.
+compiled loop and ``export`` (the reference path never runs them: it calls Pinocchio). They
+allocate nothing; per-body quantities live in ``work``, at least (:data:`WORK_ROWS`, n):
+column i holds body i's, one row per component (the ``W_*`` rows of
+:mod:`robustarm.models.tree.recursions.spatial`).
 """
 
 from __future__ import annotations

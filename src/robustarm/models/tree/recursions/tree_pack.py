@@ -2,8 +2,9 @@
 :mod:`robustarm.models.tree.recursions.rigid_body`.
 
 The recursions read one float64 array, theta, so a tree's structure goes into it too (integers
-stored as floats); a batch's varying entries of it are the compiled loop's per-run inputs. Layout, for n joints (joint i
-of the array is Pinocchio's joint i + 1; parents come before children, as Pinocchio orders them):
+stored as floats); a batch's varying entries of it are the compiled loop's per-run inputs.
+Layout, for n joints (joint i of the array is Pinocchio's joint i + 1; parents come before
+children, as Pinocchio orders them):
 
 ====================  ======  ===========================================================
 section               size    contents
