@@ -32,7 +32,7 @@ from robustarm.types import Array, Index
 PREFIX = "loop"  # the controller's C prefix inside a loop (its functions are loop_step, …)
 # The provenance comment of a loop's controller library: the one part of its text that differs
 # from the file ``export`` writes (which names the experiment, the version and the date).
-PROVENANCE = {
+PROVENANCE: dict[str, Any] = {
     "experiment": "robustarm's compiled loop",
     "version": "",
     "date": "",
