@@ -19,12 +19,18 @@ def register(sub: Any) -> None:
         "parameters baked in with their provenance), a Makefile, a CMakeLists.txt and main.c "
         "(the loop on logged inputs). --check compiles it, runs the experiment's closed loop "
         "with it in place of the Python controller and prints the largest relative torque "
-        "difference; exit 1 when it exceeds 1e-10. V̇ from the plant's acceleration is refused.",
+        "difference; exit 1 when it exceeds 1e-10. --sil (software in the loop) runs the compiled "
+        "library in closed loop on robustarm's plant beside the Python law, writes both runs' "
+        "metrics to DIR/sil.json and prints 'SIL late max error: X rad (Python law: Y rad)'. "
+        "V̇ from the plant's acceleration is refused.",
     )
     p.add_argument("experiment", help="an experiment TOML file or a bundled experiment's name")
     p.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
     p.add_argument("--check", action="store_true",
                    help="compile, load and run the closed loop against the Python law")  # fmt: skip
+    p.add_argument("--sil", action="store_true",
+                   help="software in the loop: the compiled library in closed loop on the plant, "
+                   "its metrics beside the Python law's")  # fmt: skip
     add_set_option(p, "a field of the file, e.g. --set controller.vdot_source=difference")
     add_force_option(p)
     p.set_defaults(handler=cmd_export)
@@ -37,7 +43,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     config = load_experiment(resolve_experiment(args.experiment), tuple(args.overrides))
     files, lines, passed = run_export(
-        config, args.out, version=__version__, force=args.force, check=args.check
+        config, args.out, version=__version__, force=args.force, check=args.check, sil=args.sil
     )
     print(f"wrote {args.out}: {', '.join(files)}")
     for line in lines:

@@ -153,6 +153,7 @@ class CheckResult:
     statuses: dict[int, int]
     diverged: bool
     inputs: Array  # (steps, 1 + 5n): what the C read at each sample, in main.c's columns
+    metrics: dict[str, Any] = field(default_factory=dict)  # the closed loop's, the C law driving
 
     @property
     def passed(self) -> bool:
@@ -186,6 +187,7 @@ def check_library(
         checked.statuses,
         result.diverged,
         np.array(checked.inputs).reshape(len(checked.inputs), 1 + 5 * n),
+        result.metrics(),
     )
 
 

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import datetime
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from robustarm.codegen.controller import controller_library
 from robustarm.codegen.source import Library, Provenance
@@ -19,6 +22,7 @@ from robustarm.export.build_files import cmakelists, main_c, makefile
 from robustarm.output.folders import atomic_folder, check_replaceable
 
 LOGGED_INPUTS = "logged_inputs.csv"  # written by --check: the inputs the checked C loop read
+SIL_FILE = "sil.json"  # written by --sil: the metrics of the C law's and the Python law's runs
 
 
 def export_library(experiment: Experiment, *, version: str, date: str | None = None) -> Library:
@@ -55,17 +59,28 @@ def write_export(
 
 
 def run_export(
-    config: ExperimentConfig, out: Path, *, version: str, force: bool = False, check: bool = False
+    config: ExperimentConfig,
+    out: Path,
+    *,
+    version: str,
+    force: bool = False,
+    check: bool = False,
+    sil: bool = False,
 ) -> tuple[list[str], list[str], bool]:
     """Export (and with ``check`` verify) one experiment: (files, the check's lines, passed);
-    the last line is ``max relative torque difference: X over N steps``."""
+    the check's last line is ``max relative torque difference: X over N steps``.
+
+    ``sil`` (software in the loop) runs the same closed loop with the compiled library driving
+    robustarm's plant, and the Python law alone on that plant, writes both runs' metrics to
+    ``sil.json`` and ends with ``SIL late max error: X rad (Python law: Y rad)`` (the worst
+    joint's, over the last half of the run)."""
     experiment = build(config)
     check_replaceable(out, kind="export", force=force)
     lib = export_library(experiment, version=version)
     lines: list[str] = []
     passed = True
     extra: dict[str, str] = {}
-    if check:
+    if check or sil:
         import tempfile
 
         from robustarm.export.check import (
@@ -76,23 +91,49 @@ def run_export(
         )
 
         with tempfile.TemporaryDirectory(prefix="robustarm-export-") as tmp:
-            try:
-                compile_shared(lib, Path(tmp) / "cxx", cxx=True)
-                lines.append("compiles as C++ too (-x c++ -std=c++11 -Wall -Wextra -Werror)")
-            except CompilerMissingError as exc:
-                lines.append(f"C++ not checked: {exc}")
-            except RuntimeError as exc:
-                lines.append(f"does not compile as C++: {str(exc).splitlines()[0]}")
+            if check:
+                try:
+                    compile_shared(lib, Path(tmp) / "cxx", cxx=True)
+                    lines.append("compiles as C++ too (-x c++ -std=c++11 -Wall -Wextra -Werror)")
+                except CompilerMissingError as exc:
+                    lines.append(f"C++ not checked: {exc}")
+                except RuntimeError as exc:
+                    lines.append(f"does not compile as C++: {str(exc).splitlines()[0]}")
             try:
                 result = check_library(lib, experiment, Path(tmp) / "c")
             except CompilerMissingError as exc:
+                if sil:
+                    raise ConfigError(f"--sil needs a C compiler: {exc}") from None
                 lines.append(f"check skipped: {exc}")
             except RuntimeError as exc:
-                raise ConfigError(f"--check: {str(exc).splitlines()[0]}") from None
+                raise ConfigError(f"--{'check' if check else 'sil'}: "
+                                  f"{str(exc).splitlines()[0]}") from None  # fmt: skip
             else:
-                lines.append(result.line())
-                passed = result.passed
-                # What the checked loop fed the C, for main.c: `make && ./NAME_main
-                # logged_inputs.csv` replays the check outside Python.
-                extra[LOGGED_INPUTS] = inputs_csv(result.inputs, experiment.plant.n)
+                if check:
+                    lines.append(result.line())
+                    passed = result.passed
+                    # What the checked loop fed the C, for main.c: `make && ./NAME_main
+                    # logged_inputs.csv` replays the check outside Python.
+                    extra[LOGGED_INPUTS] = inputs_csv(result.inputs, experiment.plant.n)
+                if sil:
+                    extra[SIL_FILE], line = _software_in_the_loop(experiment, result.metrics)
+                    lines.append(line)
     return write_export(lib, out, force=force, extra=extra), lines, passed
+
+
+def _late_max(metrics: dict[str, Any]) -> float:
+    return float(np.max(np.asarray(metrics["late_max_error"], dtype=float)))
+
+
+def _software_in_the_loop(experiment: Experiment, c_metrics: dict[str, Any]) -> tuple[str, str]:
+    """sil.json and the SIL line: the C law's closed loop (already run) beside the Python law's
+    on the same plant, conditions and trajectory (the reference loop, as the C's was)."""
+    from robustarm.resources import json_text
+    from robustarm.simulate import run_simulation
+
+    python = run_simulation(experiment.plant, experiment.controller, experiment.trajectory,
+                            experiment.options, engine="reference").metrics()  # fmt: skip
+    table = {"c_library": c_metrics, "python_law": python}
+    line = (f"SIL late max error: {_late_max(c_metrics):.9g} rad "
+            f"(Python law: {_late_max(python):.9g} rad)")  # fmt: skip
+    return json_text(table), line

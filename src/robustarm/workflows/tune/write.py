@@ -99,6 +99,41 @@ def _design_part(
     return part, held
 
 
+PRIVILEGED = (
+    "The tuned design reads the plant's true acceleration (controller.vdot_source = "
+    "'plant_acceleration'), a privileged simulation signal no robot has: `robustarm export` "
+    'refuses best.toml. To tune a deployable design, add `"controller.vdot_source" = '
+    '"difference"` to the tuning file\'s [set].'
+)
+
+
+def _start_breaks(report: dict[str, Any]) -> list[str]:
+    """Lines naming each constraint the starting design breaks on the tuning plants, and by how
+    much (a constraint's violation is relative to its bound)."""
+    start = report.get("start") or {}
+    out = []
+    for statement, violation in zip(report["constraints"], start.get("constraints") or [],
+                                    strict=False):  # fmt: skip
+        if violation is not None and violation > 0:
+            amount = "on a diverged plant" if violation >= 1e9 else f"by {100 * violation:.3g} %"
+            out.append(f"The starting design breaks the constraint {statement} {amount} "
+                       "(tuning plants): a best design must do better than the start.")  # fmt: skip
+    return [*out, ""] if out else []
+
+
+def _privileged(experiment_text: str) -> bool:
+    import tomllib
+
+    try:
+        controller = tomllib.loads(experiment_text).get("controller", {})
+    except tomllib.TOMLDecodeError:
+        return False
+    return (
+        controller.get("type") == "robust"
+        and controller.get("vdot_source", "plant_acceleration") == "plant_acceleration"
+    )
+
+
 def _summary(tuning: Tuning, report: dict[str, Any]) -> str:
     file = tuning.file
     lines = [f"# Tuning {file.name}", "", file.notes, "", f"Objective: {report['objective']}."]
@@ -112,6 +147,9 @@ def _summary(tuning: Tuning, report: dict[str, Any]) -> str:
         f"best and the start re-evaluated on {file.holdout} hold-out plants.",
         "",
     ]
+    lines += _start_breaks(report)
+    if report.get("privileged"):
+        lines += [PRIVILEGED, ""]
     if report["best"] is None:
         return "\n".join([*lines, "No trial met every constraint: no best design.", ""])
     rows = ["| | start | best |", "|---|---|---|"]
@@ -205,8 +243,10 @@ def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: in
     if chosen is not None:
         trial, (report["best"], best_held) = chosen
         report["best_trial"], report["best_params"] = trial.number, trial.params
-        _write(out / "best.toml", best_experiment(tuning, trial.params))
+        best_text = best_experiment(tuning, trial.params)
+        _write(out / "best.toml", best_text)
         written.append("best.toml")
+        report["privileged"] = _privileged(best_text)
     if file.multi_objective:
         report["pareto"] = [
             {"trial": t.number, "values": t.values, "params": t.params} for t in front
@@ -231,4 +271,6 @@ def write_outputs(tuning: Tuning, study: optuna.Study, out: Path, *, threads: in
             print(_summary(tuning, report))
         else:
             print("robustarm tune: no trial met every constraint", file=sys.stderr)
+    elif report.get("privileged"):
+        print(f"robustarm tune: {PRIVILEGED}", file=sys.stderr)
     return report
