@@ -115,7 +115,8 @@ def to_json(metrics: dict[str, Any]) -> dict[str, Any]:
 # full-rate series is stored; finish_running_metrics turns it into the metrics above.
 ACC_SUM_SQ, ACC_MAX, ACC_LATE_SUM_SQ, ACC_LATE_MAX, ACC_FINAL = 0, 1, 2, 3, 4
 ACC_MAX_TAU, ACC_TV, ACC_EFFORT, ACC_LATE_COUNT, ACC_LAST_OUT = 5, 6, 7, 8, 9
-RUNNING_ROWS = 10  # rows; the scalars (effort, late count, last index outside) sit in column 0
+ACC_SATURATED = 10  # samples at which the drives' limits changed the command, per joint
+RUNNING_ROWS = 11  # rows; the scalars (effort, late count, last index outside) sit in column 0
 
 
 @kernel

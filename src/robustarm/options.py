@@ -13,6 +13,9 @@ from robustarm.kernels import kernel
 OK, TORQUE_NOT_FINITE, STATE_NOT_FINITE, BOUND_EXCEEDED = 0, 1, 2, 3
 STATUS_NAMES = ("ok", "torque not finite", "state not finite", "bound exceeded")
 
+# What the loops log beside the law's signals where a real-arm condition is on, in this order.
+CONDITION_SIGNALS = ("q_measured", "dq_measured", "tau_command", "saturated", "tau_disturbance")
+
 
 @kernel
 def torque_status(tau: Any) -> int:

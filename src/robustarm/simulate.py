@@ -33,6 +33,7 @@ from robustarm.fast.packing import ENGINES, Engine, prepare
 from robustarm.hardware.sensors import Sensors
 from robustarm.integrators import rk4_step_timed
 from robustarm.options import (
+    CONDITION_SIGNALS,
     OK,
     check_options,
     divergence_message,
@@ -50,7 +51,6 @@ DELAYS = (0, 1)
 # The series the loop itself adds to Result.signals when a condition is on (beside the
 # controller's own): the measured state, the command before the delay and the limits, which
 # joints the limits changed, and the disturbance at each sample.
-CONDITION_SIGNALS = ("q_measured", "dq_measured", "tau_command", "saturated", "tau_disturbance")
 
 
 def _acceleration_oracle(
@@ -190,9 +190,7 @@ def run_simulation(
     sensors = options.active_sensors(n)
     q, dq = options.initial_state(n)
     packed: Any = "the reference engine was asked for"
-    if sensors is not None or options.delay_samples:
-        packed = "sensors and the computation delay run in the reference loop"
-    elif engine != "reference":
+    if engine != "reference":
         packed = prepare(plant, controller)
     if engine == "compiled" and isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this: {packed}")

@@ -57,3 +57,25 @@ def test_ctrl_c_says_one_line_and_leaves_no_half_written_folder(
             assert entry.name == MARKER or (entry / "NOTES.md").exists(), entry
     else:
         assert not out.exists()
+
+
+def test_a_ctrl_c_that_lands_in_a_finaliser_is_raised_again_where_it_can_be_handled() -> None:
+    """Python ignores a KeyboardInterrupt raised in a weak reference's callback (it prints it
+    and runs on); the command's unraisable hook raises it again in the main thread."""
+    script = (
+        "import sys, time, weakref\n"
+        "from robustarm.cli import _deliver_interrupts\n"
+        "sys.unraisablehook = _deliver_interrupts\n"
+        "class A: pass\n"
+        "def callback(ref): raise KeyboardInterrupt\n"
+        "a = A(); r = weakref.ref(a, callback)\n"
+        "try:\n"
+        "    del a\n"
+        "    time.sleep(5)\n"
+        "    print('ran on')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=60, check=False)  # fmt: skip
+    assert done.stdout.strip() == "interrupted" and "Exception ignored" not in done.stderr

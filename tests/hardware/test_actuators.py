@@ -75,21 +75,21 @@ def test_the_privileged_vdot_sees_the_saturated_torque() -> None:
     assert r.signals["saturated"][0].all()  # the V̇ above was checked where the limits bind
 
 
-def test_limits_run_in_the_reference_loop() -> None:
-    plant = Plant(ARM, actuators=Actuators(torque_limit=(1500, 800)))
+def test_limits_run_compiled_as_in_the_reference_loop() -> None:
+    plant = Plant(ARM, actuators=Actuators(torque_limit=(1500, 800), rate_limit=(5e4, 5e4)))
     ct = ComputedTorque(WRONG, KP, KD)
-    reason = compiled_support(plant, ct)
-    if reason is not None and "compiler" not in reason:
-        assert reason is not None and "actuator torque limits" in reason
-    auto = simulate(plant, ct, seed_reference(), t_final=0.2)
-    ref = simulate(plant, ct, seed_reference(), t_final=0.2, engine="reference")
-    assert np.array_equal(auto.tau, ref.tau)
-    with pytest.raises(ValueError, match="engine='compiled' cannot run this"):
-        simulate(plant, ct, seed_reference(), t_final=0.2, engine="compiled")
+    assert compiled_support(plant, ct) is None
+    fast = simulate(plant, ct, seed_reference(), t_final=0.5, engine="compiled")
+    ref = simulate(plant, ct, seed_reference(), t_final=0.5, engine="reference")
+    np.testing.assert_allclose(fast.q, ref.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fast.tau, ref.tau, rtol=1e-12, atol=1e-9)
+    for name in ("tau_command", "saturated"):
+        np.testing.assert_allclose(fast.signals[name], ref.signals[name], rtol=1e-12, atol=1e-9)
+    assert ref.signals["saturated"].any()  # the limits bound
     from robustarm.fast import simulate_batch
 
-    with pytest.raises(ValueError, match="simulate_batch needs the compiled engine"):
-        simulate_batch(plant, ct, seed_reference(), t_final=0.2)
+    batch = simulate_batch(plant, ct, seed_reference(), t_final=0.5, q0=np.zeros((2, 2)))
+    np.testing.assert_array_equal(batch.result(1).tau, fast.tau)
 
 
 def test_bad_limits_are_refused() -> None:

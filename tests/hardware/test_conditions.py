@@ -97,8 +97,10 @@ def test_payload_change_switches_the_acceleration_at_its_time_and_not_before() -
     assert not np.allclose(before, after)
     # In a run: identical up to the sample at t = 0.1 s, different from the next one on (the
     # ideal runs take the reference loop too: the compiled one may differ in the last bit).
-    switched = simulate(plant, CT, seed_reference(), t_final=0.2)
+    switched = simulate(plant, CT, seed_reference(), t_final=0.2, engine="reference")
     bare = simulate(Plant(ARM), CT, seed_reference(), t_final=0.2, engine="reference")
+    fast = simulate(plant, CT, seed_reference(), t_final=0.2, engine="compiled")
+    np.testing.assert_allclose(fast.q, switched.q, rtol=0, atol=1e-12)  # the C switches alike
     k = 100
     assert np.array_equal(switched.q[: k + 1], bare.q[: k + 1])
     assert np.array_equal(switched.tau[: k + 1], bare.tau[: k + 1])
@@ -108,7 +110,9 @@ def test_payload_change_switches_the_acceleration_at_its_time_and_not_before() -
     loaded = simulate(
         Plant(ARM.with_payload(10.0)), CT, seed_reference(), t_final=0.1, engine="reference"
     )
-    assert np.array_equal(simulate(at_zero, CT, seed_reference(), t_final=0.1).q, loaded.q)
+    assert np.array_equal(
+        simulate(at_zero, CT, seed_reference(), t_final=0.1, engine="reference").q, loaded.q
+    )
 
 
 def test_disturbance_enters_as_an_additive_torque() -> None:
@@ -129,10 +133,13 @@ def test_disturbance_enters_as_an_additive_torque() -> None:
         assert np.array_equal(ddq, forward_dynamics(ARM, Q, DQ, TAU + d(t)))
     # A constant disturbance does to the arm what the same torque added by the controller does.
     const = Plant(ARM, disturbance=Disturbance(constant=(40.0, -15.0)))
-    r = simulate(const, CT, seed_reference(), t_final=0.3)
+    r = simulate(const, CT, seed_reference(), t_final=0.3, engine="reference")
     by_hand = simulate(
         Plant(ARM), PlusTorque(CT, np.array([40.0, -15.0])), seed_reference(), t_final=0.3
     )
+    fast = simulate(const, CT, seed_reference(), t_final=0.3, engine="compiled")
+    np.testing.assert_allclose(fast.q, r.q, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(fast.signals["tau_disturbance"], r.signals["tau_disturbance"])
     assert np.array_equal(r.q, by_hand.q)
     assert np.array_equal(
         r.tau + np.array([40.0, -15.0]), by_hand.tau

@@ -17,8 +17,21 @@ CT = ComputedTorque(TwoLinkArm().replace(a1=0.5, a2=0.7), KP, KD)
 STEP = 2 * math.pi / 2**16  # a 16-bit encoder [rad/count]
 
 
-def _run(sensors: Sensors, t_final: float = 0.3):  # type: ignore[no-untyped-def]
-    return simulate(Plant(ARM), CT, seed_reference(), t_final=t_final, sensors=sensors)
+def _run(sensors: Sensors, t_final: float = 0.3, engine: str = "reference"):  # type: ignore[no-untyped-def]
+    return simulate(Plant(ARM), CT, seed_reference(), t_final=t_final, sensors=sensors,
+                    engine=engine)  # type: ignore[arg-type]  # fmt: skip
+
+
+def test_the_compiled_loop_reads_the_same_noisy_quantized_readings() -> None:
+    """The C reads each run's noise table, drawn as the reference loop draws (position noise,
+    then velocity noise, per sample), and rounds to the encoder's step half to even."""
+    for sensors in (Sensors(noise_q=(1e-4, 2e-4), noise_dq=(1e-3, 1e-3), resolution=(STEP, STEP),
+                            seed=3),
+                    Sensors(noise_q=(1e-4, 1e-4), velocity="difference", seed=4)):  # fmt: skip
+        ref, fast = _run(sensors, 0.5), _run(sensors, 0.5, engine="compiled")
+        for name in ("q_measured", "dq_measured"):
+            np.testing.assert_allclose(fast.signals[name], ref.signals[name], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(fast.q, ref.q, rtol=0, atol=1e-12)
 
 
 def _readings(sensors: Sensors, samples: int = 200) -> tuple[np.ndarray, np.ndarray]:
@@ -87,7 +100,7 @@ def test_the_controller_sees_the_readings_and_the_run_keeps_the_truth() -> None:
         tau, _ = CT(r.t[k], r.signals["q_measured"][k], r.signals["dq_measured"][k], ref_k, state)
         assert np.array_equal(tau, r.tau[k])
     # Ideal sensors are no sensors: the same run, without the extra series.
-    bare = simulate(Plant(ARM), CT, seed_reference(), t_final=0.05)
+    bare = simulate(Plant(ARM), CT, seed_reference(), t_final=0.05, engine="reference")
     assert np.array_equal(clean.q, bare.q) and set(clean.signals) == set(bare.signals)
 
 
@@ -104,12 +117,3 @@ def test_bad_sensors_are_refused() -> None:
         Sensors(seed=-1)
     with pytest.raises(ValueError, match="noise_q has 3 values"):
         _run(Sensors(noise_q=(1e-4, 1e-4, 1e-4)))
-    with pytest.raises(ValueError, match="engine='compiled'"):
-        simulate(
-            Plant(ARM),
-            CT,
-            seed_reference(),
-            t_final=0.01,
-            engine="compiled",
-            sensors=Sensors(noise_q=(1e-4, 1e-4)),
-        )

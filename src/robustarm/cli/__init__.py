@@ -30,6 +30,7 @@ import os
 import sys
 import warnings
 from collections.abc import Sequence
+from typing import Any
 
 from robustarm import __version__
 from robustarm.cli import bench, campaign, experiment, export, identify, study, tune, view
@@ -89,6 +90,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
 
 
+def _deliver_interrupts(unraisable: Any) -> None:
+    """sys.unraisablehook: a KeyboardInterrupt Python could not raise where it arrived (in a
+    callback or a finaliser) is raised again in the main thread; anything else as usual."""
+    if issubclass(unraisable.exc_type, KeyboardInterrupt):
+        import _thread
+        import threading
+
+        # From another thread, a moment later: in this one (the hook runs where the callback
+        # ran) it would be raised inside the hook, and ignored again.
+        timer = threading.Timer(0.05, _thread.interrupt_main)
+        timer.daemon = True
+        timer.start()
+        return
+    sys.__unraisablehook__(unraisable)
+
+
 def command() -> None:
     """The ``robustarm`` console script (and ``python -m robustarm``): :func:`main`, then exit.
 
@@ -99,7 +116,13 @@ def command() -> None:
     with status 141, as SIGPIPE ends other tools: what was written by then stays written (run
     folders are complete before the first line is printed). stdout is then pointed at
     os.devnull so that the interpreter's last flush cannot raise the same error again.
+
+    A Ctrl-C that lands while a weak reference's callback or a finaliser runs (the garbage
+    collector's, e.g. a ctypes buffer's) is "ignored" by Python — printed, and the command ran
+    on to its end (seen in the Ctrl-C test of reproduce). :func:`_deliver_interrupts` raises it
+    again in the main thread, where the command's own handling of an interrupt meets it.
     """
+    sys.unraisablehook = _deliver_interrupts
     try:
         status = main()
         sys.stdout.flush()

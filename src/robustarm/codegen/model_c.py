@@ -24,7 +24,6 @@ from typing import Any
 import numpy as np
 
 from robustarm.codegen.escape import is_identifier
-from robustarm.codegen.symbolic import c_assignments
 
 
 @dataclass(frozen=True)
@@ -136,6 +135,8 @@ INVERSE_DYNAMICS = """static void model_inverse_dynamics(const double q[], const
 
 def _function(signature: str, target: str, values: Any, inputs: tuple[tuple[str, int], ...]) -> str:
     """A static C function assigning ``target[i]`` from the flattened sympy ``values``."""
+    from robustarm.codegen.symbolic import c_assignments  # sympy: only where C is printed
+
     body = c_assignments([(f"{target}[{i}]", e) for i, e in enumerate(np.ravel(values))], inputs)
     text = "\n".join(body)
     unused = [f"    (void){name};" for name, _ in inputs if f"{name}[" not in text]

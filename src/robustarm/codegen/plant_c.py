@@ -201,19 +201,27 @@ def _chain(model: Any, varying: tuple[int, ...]) -> PlantCode:
     return PlantCode(text, np.zeros(0), ())
 
 
-def plant_code(model: Any, varying: tuple[int, ...] = ()) -> PlantCode:
+def plant_code(model: Any, varying: tuple[int, ...] = (), *, prefix: str = "plant") -> PlantCode:
     """``plant_forward`` of ``model``; ``varying``: the entries of its packed parameters a
-    batch varies (read from plant_p at run time). ConfigError where a family has no C form."""
+    batch varies (read from plant_p at run time). ConfigError where a family has no C form.
+    ``prefix``: the functions' prefix (``after``: the plant after a payload change, whose
+    functions then sit beside the first plant's)."""
     from robustarm.models.lagrange import LagrangianChain
 
     if isinstance(model, PackedKernelMethods):
-        return _closed_form(model, varying)
-    if isinstance(model, LagrangianChain):
-        return _chain(model, varying)
-    trees = sys.modules.get("robustarm.models.tree.model")
-    if trees is not None and isinstance(model, trees.PinocchioModel):
-        return _tree(model, varying)
-    raise ConfigError(f"plant: a {type(model).__name__} has no C form")
+        code = _closed_form(model, varying)
+    elif isinstance(model, LagrangianChain):
+        code = _chain(model, varying)
+    else:
+        trees = sys.modules.get("robustarm.models.tree.model")
+        if trees is None or not isinstance(model, trees.PinocchioModel):
+            raise ConfigError(f"plant: a {type(model).__name__} has no C form")
+        code = _tree(model, varying)
+    if prefix == "plant":
+        return code
+    text = re.sub(r"\bplant_(mass|coriolis|gravity|friction|solve|forward|aba)\b",
+                  rf"{prefix}_\1", code.text)  # fmt: skip
+    return PlantCode(text, code.theta, code.varying)
 
 
 __all__ = ["PlantCode", "plant_code"]

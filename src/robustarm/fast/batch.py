@@ -17,7 +17,12 @@ import numpy as np
 from robustarm.control.base import Controller
 from robustarm.fast.engine import logged_layout, sample_references, unpack_signals
 from robustarm.fast.packing import prepare
-from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE, finish_running_metrics
+from robustarm.metrics import (
+    ACC_SATURATED,
+    RUNNING_ROWS,
+    SETTLING_TOLERANCE,
+    finish_running_metrics,
+)
 from robustarm.options import OK, check_options, divergence_message, run_bytes
 from robustarm.plant import Plant
 from robustarm.resources import check_memory
@@ -139,6 +144,9 @@ def simulate_batch(
     keep_series: bool = True,
     late_fraction: float = 0.5,
     threads: int | None = None,
+    sensors: Any = None,
+    delay_samples: int = 0,
+    noise_seeds: Any = None,
 ) -> BatchResult:
     """Run a batch of closed loops compiled and in parallel (threads over the compiled loop).
 
@@ -149,9 +157,12 @@ def simulate_batch(
     B is the common leading size of whichever of these is batched (1 if none is).
     log_every : keep every ``log_every``-th sample of the series (the metrics see every one);
     keep_series : False keeps metrics only. threads : threads (default: every core); the numbers
-    do not depend on it. Each run equals :func:`~robustarm.simulate.simulate` of the same plant
-    and controller.
+    do not depend on it. sensors, delay_samples : as :func:`~robustarm.simulate.simulate`'s
+    (the plant's own conditions — actuator limits, a disturbance, a payload change — come with
+    it); noise_seeds : (B,) each run's sensor noise seed (default: ``sensors.seed`` for all).
+    Each run equals :func:`~robustarm.simulate.simulate` of the same plant and controller.
     """
+    from robustarm.fast.conditions import Conditions, noise_table
     from robustarm.fast.loop import compiled_loop
 
     steps = check_options(t_final, dt_control, substeps, divergence_bound)
@@ -194,14 +205,24 @@ def simulate_batch(
     ref, refs = sample_references(trajectory, t_all, n)
     x = np.ascontiguousarray(np.concatenate([q, dq], axis=1))
     rows = steps // log_every + 1 if keep_series else 0
+    draws = sum(Conditions.of(plant, sensors, delay_samples).noise_columns)
     check_memory(
         f"a batch of {B:,} runs keeping {rows:,} samples each",
-        run_bytes(n, max(rows - 1, 0), B) + float(steps + 1) * 3 * n * 8,  # + the references
+        run_bytes(n, max(rows - 1, 0), B)
+        + float(steps + 1) * 3 * n * 8  # the references
+        + float(B) * (steps + 1) * draws * 8,  # the sensors' noise tables
         "keep fewer samples (log_every, keep_series=False) or split the batch",
     )
     varying = tuple(int(k) for k in np.flatnonzero((plant_theta != packed.plant.theta).any(0)))
     P = np.ascontiguousarray(plant_theta[:, list(varying)], dtype=float)
-    layout = logged_layout(controller, n)
+    if sensors is not None:
+        sensors.check_size(n)
+    conditions = Conditions.of(plant, sensors, delay_samples)
+    after = None if plant.payload_change is None else plant.payload_change.model
+    seeds = np.broadcast_to(
+        np.asarray(getattr(sensors, "seed", 0) if noise_seeds is None else noise_seeds), (B,)
+    )
+    layout = logged_layout(controller, n) + conditions.signals(n)
     size = sum(int(np.prod(shape)) for _, shape in layout)
     series = np.full((B, 3, rows, n), np.nan)
     signals = np.full((B, size, rows), np.nan)
@@ -211,7 +232,7 @@ def simulate_batch(
     late_start = float(t_all[0] + (1 - late_fraction) * (t_all[-1] - t_all[0]))
     cores = threads if threads is not None else (os.cpu_count() or 1)
     for members, design in _by_model(controller, model_theta, packed.model.theta):
-        loop = compiled_loop(plant.model, design, varying)
+        loop = compiled_loop(plant.model, design, varying, conditions, after)
         whole = members.size == B
         parts = [
             a if whole else np.ascontiguousarray(a[members]) for a in (P, x, series, signals, acc)
@@ -221,6 +242,7 @@ def simulate_batch(
             bound=float(divergence_bound), log_every=int(log_every), rows=rows,
             late_start=late_start, tolerance=SETTLING_TOLERANCE, series=parts[2],
             signals=parts[3], acc=parts[4], threads=cores,
+            noise=noise_table(conditions, steps, seeds[members]),
         )  # fmt: skip
         if not whole:
             x[members], series[members], signals[members], acc[members] = parts[1:]
@@ -233,6 +255,8 @@ def simulate_batch(
     )
     if any(name == "rho" for name, _ in layout):
         metrics["rho_final"] = rho_final
+    if conditions.actuators is not None:  # as Result.metrics: the share of samples limited
+        metrics["saturated_fraction"] = acc[:, ACC_SATURATED, :] / samples[:, None]
     logged = slice(0, rows * log_every, log_every)
     return BatchResult(
         t=t_all[logged],

@@ -77,6 +77,7 @@ def simulate_compiled(
     with the same arguments the reference loop would have passed along the way. ``packed``:
     :func:`prepare`'s answer.
     """
+    from robustarm.fast.conditions import Conditions, noise_table
     from robustarm.fast.loop import compiled_loop
 
     steps, dt_control, bound = options.steps, options.dt_control, options.divergence_bound
@@ -85,19 +86,23 @@ def simulate_compiled(
     if isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this plant and controller: {packed}")
     n = plant.n
-    loop = compiled_loop(plant.model, controller)
-    layout = logged_layout(controller, n)
+    sensors = options.active_sensors(n)
+    conditions = Conditions.of(plant, sensors, options.delay_samples)
+    after = None if plant.payload_change is None else plant.payload_change.model
+    loop = compiled_loop(plant.model, controller, (), conditions, after)
+    layout = logged_layout(controller, n) + conditions.signals(n)
     t = np.arange(steps + 1) * dt_control
     ref, refs = sample_references(trajectory, t, n)
     x = np.concatenate([q, dq])[None, :].astype(float)
     T = steps + 1
     series = np.empty((1, 3, T, n))
-    signals = np.empty((1, loop.log_size, T))
+    signals = np.empty((1, loop.signal_rows, T))
     acc = np.zeros((1, RUNNING_ROWS, n))
+    noise = noise_table(conditions, steps, [0 if sensors is None else sensors.seed])
     outcome, _rho = loop.run(
         np.zeros((1, 0)), x, refs, dt=float(dt_control), substeps=int(options.substeps),
         bound=float(bound), log_every=1, rows=T, late_start=0.0, tolerance=SETTLING_TOLERANCE,
-        series=series, signals=signals, acc=acc,
+        series=series, signals=signals, acc=acc, noise=noise,
     )  # fmt: skip
     status, k = divmod(int(outcome[0]), steps + 1)
     stop = k + 1

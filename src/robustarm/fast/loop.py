@@ -19,7 +19,7 @@ import inspect
 import os
 from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +27,7 @@ import numpy as np
 
 from robustarm import codegen
 from robustarm.fast import loop_c, toolchain
+from robustarm.fast.conditions import Conditions, defines, extra_log
 from robustarm.types import Array, Index
 
 PREFIX = "loop"  # the controller's C prefix inside a loop (its functions are loop_step, …)
@@ -51,19 +52,34 @@ class CompiledLoop:
     varying: tuple[int, ...]
     folder: Path
     controller_source: str
+    conditions: Conditions = field(default_factory=Conditions)
+
+    @property
+    def signal_rows(self) -> int:
+        """Rows logged per sample: the law's ``*_log`` and the conditions' signals."""
+        return self.log_size + self.n * len(self.conditions.signals(self.n))
 
     def run(self, P: Array, x: Array, refs: Array, *, dt: float, substeps: int, bound: float,
             log_every: int, rows: int, late_start: float, tolerance: float, series: Array,
-            signals: Array, acc: Array, threads: int = 1) -> tuple[Index, Array]:  # fmt: skip
+            signals: Array, acc: Array, threads: int = 1,
+            noise: Array | None = None) -> tuple[Index, Array]:  # fmt: skip
         """Run every row of the batch; (outcome, rho_final) per run. The arrays are C-ordered
         float64: P (B, len(varying)), x (B, 2n) overwritten with the last states, refs
         (3, steps + 1, n), series (B, 3, rows, n), signals (B, log_size, rows), acc
-        (B, RUNNING_ROWS, n). Threads split the batch; ctypes lets go of the GIL meanwhile."""
+        (B, RUNNING_ROWS, n), noise (B, steps + 1, columns) the sensors' draws
+        (:func:`~robustarm.fast.conditions.noise_table`; None without noisy sensors). Threads
+        split the batch; ctypes lets go of the GIL meanwhile."""
         B = x.shape[0]
         steps = refs.shape[1] - 1
         outcome = np.zeros(B, dtype=np.int64)
         rho_final = np.zeros(B)
-        for a in (P, x, refs, series, signals, acc):
+        if noise is None:
+            noise = np.zeros((B, steps + 1, 0))
+        kq, kdq = self.conditions.noise_columns
+        if noise.shape != (B, steps + 1, kq + kdq):
+            raise ValueError(f"noise has shape {noise.shape}: expected {(B, steps + 1, kq + kdq)}")
+        noise = noise if noise.size else np.zeros(1)  # a pointer to read nothing through
+        for a in (P, x, refs, series, signals, acc, noise):
             if a.dtype != np.float64 or not a.flags.c_contiguous:
                 raise ValueError("the compiled loop takes C-ordered float64 arrays")
         function = getattr(self.library, loop_c.ENTRY)
@@ -78,7 +94,7 @@ class CompiledLoop:
                 D(bound), L(log_every), L(rows), D(late_start), D(tolerance),
                 pointer(series.ctypes.data), pointer(signals.ctypes.data),
                 pointer(acc.ctypes.data), pointer(outcome.ctypes.data),
-                pointer(rho_final.ctypes.data), ctypes.c_int(1),
+                pointer(rho_final.ctypes.data), ctypes.c_int(1), pointer(noise.ctypes.data),
             )  # fmt: skip
 
         threads = max(1, min(int(threads), B))
@@ -103,7 +119,9 @@ def _generator_files() -> list[Path]:
     roots = [codegen, closed_form, recursions]
     files = [Path(inspect.getsourcefile(m) or "").parent for m in roots]
     paths = [p for folder in files for p in sorted(folder.rglob("*.py"))]
-    modules = (loop_c, kernels, metrics, options)
+    from robustarm.fast import conditions
+
+    modules = (loop_c, conditions, kernels, metrics, options)
     return paths + [Path(inspect.getsourcefile(m) or "") for m in modules]
 
 
@@ -177,20 +195,28 @@ def _index(name: str) -> Path:
     return toolchain.cache_root() / "index" / name
 
 
-def _load(folder: Path, n: int, varying: tuple[int, ...]) -> CompiledLoop:
+def _load(folder: Path, n: int, varying: tuple[int, ...], conditions: Conditions) -> CompiledLoop:
     meta = (folder / "loop.meta").read_text(encoding="utf-8").split()
     log_size = int(meta[0])
     source = (folder / f"{PREFIX}_controller.c").read_text(encoding="utf-8")
     library = toolchain.load(folder / toolchain.LIBRARY)
-    return CompiledLoop(library, n, log_size, varying, folder, source)
+    return CompiledLoop(library, n, log_size, varying, folder, source, conditions)
 
 
-def compiled_loop(plant_model: Any, controller: Any, varying: Iterable[int] = ()) -> CompiledLoop:
+def compiled_loop(
+    plant_model: Any,
+    controller: Any,
+    varying: Iterable[int] = (),
+    conditions: Conditions | None = None,
+    after: Any = None,
+) -> CompiledLoop:
     """The loop of ``controller`` on a plant of ``plant_model``'s family, the packed entries
-    ``varying`` read per run (the others folded from ``plant_model``). Raises ConfigError
-    where the generator has no C for a part, CompilerMissingError where no compiler is found."""
+    ``varying`` read per run (the others folded from ``plant_model``), under ``conditions``
+    (``after``: the plant's model after its payload change). Raises ConfigError where the
+    generator has no C for a part, CompilerMissingError where no compiler is found."""
     varying = tuple(int(k) for k in varying)
-    name = description(plant_model, controller, varying)
+    conditions = conditions or Conditions()
+    name = description(plant_model, controller, varying, conditions, after)
     if name is not None and name in _LOADED:
         return _LOADED[name]
     if name is not None:
@@ -198,7 +224,7 @@ def compiled_loop(plant_model: Any, controller: Any, varying: Iterable[int] = ()
         if with_index.is_file():
             folder = Path(with_index.read_text(encoding="utf-8").strip())
             if (folder / toolchain.LIBRARY).is_file():
-                loop = _load(folder, plant_model.n, varying)
+                loop = _load(folder, plant_model.n, varying, conditions)
                 _LOADED[name] = loop
                 return loop
     # The generator imports sympy (0.3 s): only where a loop is generated, never to load one.
@@ -212,7 +238,14 @@ def compiled_loop(plant_model: Any, controller: Any, varying: Iterable[int] = ()
     names = lib.log_names
     rho = names.index("rho") if "rho" in names else None
     log_size = len(names)
-    unit = loop_c.loop_source(lib, plant.text, privileged=privileged, rho_index=rho)
+    n = int(plant_model.n)
+    after_text = "" if after is None else plant_code(after, (), prefix="after").text
+    unit = loop_c.loop_source(
+        lib, plant.text, privileged=privileged, rho_index=rho,
+        conditions=defines(conditions),
+        extra_log=extra_log(conditions, n, f"{PREFIX.upper()}_LOG_SIZE"),
+        signals=log_size + n * len(conditions.signals(n)), after=after_text,
+    )  # fmt: skip
     files = {
         lib.header_name: lib.header,
         lib.source_name: lib.source,
@@ -221,7 +254,7 @@ def compiled_loop(plant_model: Any, controller: Any, varying: Iterable[int] = ()
     }
     path = toolchain.build(files, "loop.c")
     loop = CompiledLoop(toolchain.load(path), plant_model.n, log_size, varying, path.parent,
-                        lib.source)  # fmt: skip
+                        lib.source, conditions)  # fmt: skip
     if name is not None:
         _record(name, path.parent)
         _LOADED[name] = loop

@@ -32,6 +32,7 @@ from robustarm.metrics import (
     ACC_LATE_SUM_SQ,
     ACC_MAX,
     ACC_MAX_TAU,
+    ACC_SATURATED,
     ACC_SUM_SQ,
     ACC_TV,
     RUNNING_ROWS,
@@ -97,27 +98,151 @@ static int state_status(const double *x, double bound)
     return largest > bound ? @BOUND_EXCEEDED@ : @OK@;
 }
 
+/* -- the real-arm conditions (robustarm.hardware; off unless defined above) ------------ */
+
+typedef struct loop_context {
+    const double *plant_p;  /* this run's varying plant parameters */
+    int segment;            /* 1 once the payload change is in force (from t_k >= its time) */
+    double t;               /* the sample's time, for the oracle's disturbance */
+    const double *previous; /* τ_{k−1}: what the drives applied over the last period */
+    const double *delayed;  /* with the delay: the torque already decided for this period */
+    double dt;              /* T_s [s] */
+    const double *x;        /* the true state [q; q̇] at the sample (the law reads the sensors') */
+} loop_context;
+
+static void disturbance(double t, double *tau)
+{
+    /* tau += τ_d(t), in the order of hardware.disturbance.Disturbance.__call__ */
+#if defined(DIST_CONSTANT) || defined(DIST_AMPLITUDE) || defined(DIST_STEP)
+    int i;
+    for (i = 0; i < N; ++i) {
+        double d = 0.0;
+#ifdef DIST_CONSTANT
+        d = d + DIST_CONSTANT[i];
+#endif
+#ifdef DIST_AMPLITUDE
+        d = d + DIST_AMPLITUDE[i] * sin(DIST_OMEGA[i] * t + DIST_PHASE[i]);
+#endif
+#ifdef DIST_STEP
+        if (t >= DIST_STEP_TIME) d = d + DIST_STEP[i];
+#endif
+        tau[i] = tau[i] + d;
+    }
+#else
+    (void)t;
+    (void)tau;
+#endif
+}
+
+static void limit(const double *command, const double *previous, double dt, double *tau)
+{
+    /* hardware.actuators.Actuators.apply: the rate limit, then the torque limit (NaN passes) */
+    int i;
+    for (i = 0; i < N; ++i) {
+        double u = command[i];
+#ifdef RATE_LIMIT
+        {
+            const double step = RATE_LIMIT[i] * dt;
+            const double lo = previous[i] - step, hi = previous[i] + step;
+            u = u < lo ? lo : (u > hi ? hi : u);
+        }
+#endif
+#ifdef TORQUE_LIMIT
+        u = u < -TORQUE_LIMIT[i] ? -TORQUE_LIMIT[i] : (u > TORQUE_LIMIT[i] ? TORQUE_LIMIT[i] : u);
+#endif
+        tau[i] = u;
+    }
+    (void)previous;
+    (void)dt;
+}
+
+static void acceleration(const loop_context *c, double t, const double *q, const double *dq,
+    const double *tau, double *ddq)
+{
+    /* plant.Plant.acceleration: the model in force, the disturbance at t added to τ */
+    double applied[N];
+    int i;
+    for (i = 0; i < N; ++i) applied[i] = tau[i];
+    disturbance(t, applied);
+#ifdef PAYLOAD_CHANGE_TIME
+    if (c->segment) {
+        after_forward(c->plant_p, q, dq, applied, ddq);
+        return;
+    }
+#endif
+    plant_forward(c->plant_p, q, dq, applied, ddq);
+}
+
 @PLANT_ACCELERATION@
-static void derivative(const double *plant_p, const double *x, const double *tau, double *out)
+static void derivative(const loop_context *c, double t, const double *x, const double *tau,
+    double *out)
 {
     /* ẋ = [q̇; q̈] under the held τ */
     int i;
     for (i = 0; i < N; ++i) out[i] = x[N + i];
-    plant_forward(plant_p, x, x + N, tau, out + N);
+    acceleration(c, t, x, x + N, tau, out + N);
+}
+
+static void measure(long k, double dt, const double *noise, const double *x, double *q_m,
+    double *dq_m, double *q_previous)
+{
+    /* hardware.sensors.Sensors.measure: noise (this sample's row of the run's table: the
+       position noise, then the velocity noise), quantization, the velocity */
+    int i;
+    for (i = 0; i < N; ++i) {
+        double v = x[i];
+#ifdef NOISE_Q
+        v = v + NOISE_Q[i] * noise[i];
+#endif
+#ifdef RESOLUTION
+        v = RESOLUTION[i] * nearbyint(v / RESOLUTION[i]);  /* half to even, as np.round */
+#endif
+        q_m[i] = v;
+    }
+#ifdef VELOCITY_DIFFERENCE
+    for (i = 0; i < N; ++i) {
+        dq_m[i] = (q_m[i] - (k == 0 ? q_m[i] : q_previous[i])) / dt;
+        q_previous[i] = q_m[i];
+    }
+    (void)x;
+#else
+    for (i = 0; i < N; ++i) {
+        dq_m[i] = x[N + i];
+#ifdef NOISE_DQ
+        dq_m[i] = dq_m[i] + NOISE_DQ[i] * noise[NOISE_DQ_OFFSET + i];
+#endif
+    }
+    (void)q_previous;
+#endif
+    (void)k;
+    (void)dt;
+    (void)noise;
 }
 
 static long run_one(const double *plant_p, double *x, const double *refs, long steps, double dt,
     long substeps, double bound, long log_every, long rows, double late_start,
     double tolerance, double *series, double *signals, double *acc, int with_metrics,
-    double *rho_final)
+    double *rho_final, const double *noise)
 {
     @PREFIX@_state s;
-    double tau[N], tau_prev[N], xs[2 * N], ks[4][2 * N], logged[@LOG_SIZE@ + 1];
+    loop_context c;
+    double tau[N], command[N], tau_prev[N], previous[N], pending[N], delayed[N], arriving[N];
+    double disturbance_now[N];
+    double q_m[N], dq_m[N], q_previous[N], xs[2 * N], ks[4][2 * N], logged[@LOG_SIZE@ + 1];
     const double h = dt / (double)substeps;
     long k;
     int i, status = @OK@;
-    for (i = 0; i < N; ++i) tau_prev[i] = 0.0;
-    @PREFIX@_init(&s, x, x + N);
+    for (i = 0; i < N; ++i) tau_prev[i] = previous[i] = pending[i] = delayed[i] = 0.0;
+    c.plant_p = plant_p;
+    c.segment = 0;
+    c.t = 0.0;
+    c.previous = previous;
+    c.delayed = delayed;
+    c.dt = dt;
+    c.x = x;
+    /* the controller starts from what it reads, as a real one would (simulate.py) */
+    measure(0, dt, noise, x, q_m, dq_m, q_previous);
+    @PREFIX@_init(&s, q_m, dq_m);
     @SET_PLANT@
     *rho_final = 0.0;
     for (k = 0; k <= steps; ++k) {
@@ -127,9 +252,31 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
         const double *ddq_d = refs + 2 * (steps + 1) * N + k * N;
         long sub;
         int stage;
-        @PREFIX@_step(&s, t, x, x + N, q_d, dq_d, ddq_d, tau);
+        c.t = t;
+#ifdef PAYLOAD_CHANGE_TIME
+        c.segment = t >= PAYLOAD_CHANGE_TIME;
+#endif
+        if (k > 0) measure(k, dt, noise + k * NOISE_ROW, x, q_m, dq_m, q_previous);
+#ifdef DELAY
+        limit(pending, previous, dt, delayed);  /* last sample's command reaches the drives */
+#endif
+        @PREFIX@_step(&s, t, q_m, dq_m, q_d, dq_d, ddq_d, command);
         @PREFIX@_log(&s, logged);
         @RHO@
+#ifdef DELAY
+        for (i = 0; i < N; ++i) {
+            arriving[i] = pending[i];
+            tau[i] = delayed[i];
+            pending[i] = command[i];
+        }
+#else
+        for (i = 0; i < N; ++i) arriving[i] = command[i];
+        limit(command, previous, dt, tau);
+#endif
+        for (i = 0; i < N; ++i) disturbance_now[i] = 0.0;
+        disturbance(t, disturbance_now);
+        if (with_metrics)  /* Result.metrics' saturated_fraction, counted as the run goes */
+            for (i = 0; i < N; ++i) ACC(@SATURATED@, i) += (double)(tau[i] != arriving[i]);
         if (with_metrics)
             accumulate_sample(acc, k, t, (double)(k - 1) * dt, t >= late_start, q_d, x, tau,
                               tau_prev, tolerance);
@@ -142,20 +289,25 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
                 series[(2 * rows + r) * N + i] = tau[i];
             }
             for (j = 0; j < @LOG_SIZE@; ++j) signals[j * rows + r] = logged[j];
+            @EXTRA_LOG@
         }
-        status = torque_status(tau);
+        status = torque_status(command);
         if (status != @OK@) return status * (steps + 1) + k;
         if (k == steps) break;
-        /* τ held over [t_k, t_k+1) (ZOH); RK4 with `substeps` steps (integrators.rk4_step) */
+        for (i = 0; i < N; ++i) previous[i] = tau[i];
+        /* τ held over [t_k, t_k+1) (ZOH); RK4 with `substeps` steps (integrators.rk4_step_timed) */
         for (sub = 0; sub < substeps; ++sub) {
+            const double t0 = t + (double)sub * h;
             for (stage = 0; stage < 4; ++stage) {
+                double ts = t0;
                 if (stage == 0) {
                     for (i = 0; i < 2 * N; ++i) xs[i] = x[i];
                 } else {
-                    const double c = stage == 3 ? h : 0.5 * h;
-                    for (i = 0; i < 2 * N; ++i) xs[i] = x[i] + c * ks[stage - 1][i];
+                    const double cs = stage == 3 ? h : 0.5 * h;
+                    ts = t0 + cs;
+                    for (i = 0; i < 2 * N; ++i) xs[i] = x[i] + cs * ks[stage - 1][i];
                 }
-                derivative(plant_p, xs, tau, ks[stage]);
+                derivative(&c, ts, xs, tau, ks[stage]);
             }
             for (i = 0; i < 2 * N; ++i)
                 x[i] = x[i] + (h / 6.0) * (ks[0][i] + 2 * ks[1][i] + 2 * ks[2][i] + ks[3][i]);
@@ -163,39 +315,69 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
         status = state_status(x, bound);
         if (status != @OK@) return status * (steps + 1) + k;
     }
+    (void)q_previous;
+    (void)arriving;
     return steps;
 }
 
 /* Runs b0 … b1 − 1 of a batch. Per run b: plant_p + b·n_params its varying plant parameters,
    x + b·2N its initial state (overwritten with the last), series + b·3·rows·N, signals +
-   b·LOG_SIZE·rows, acc + b·RUNNING_ROWS·N; outcome[b] = status·(steps + 1) + k_last. */
+   b·SIGNALS·rows, acc + b·RUNNING_ROWS·N, noise + b·(steps + 1)·NOISE_ROW its sensors' noise;
+   outcome[b] = status·(steps + 1) + k_last. */
 void @ENTRY@(long b0, long b1, long n_params, const double *plant_p, double *x,
     const double *refs, long steps, double dt, long substeps, double bound, long log_every,
-    long rows, double late_start, double tolerance, double *series, double *signals, double *acc,
-    long *outcome, double *rho_final, int with_metrics)
+    long rows, double late_start, double tolerance, double *series, double *signals,
+    double *acc, long *outcome, double *rho_final, int with_metrics, const double *noise)
 {
     long b;
     for (b = b0; b < b1; ++b)
         outcome[b] = run_one(plant_p + b * n_params, x + b * 2 * N, refs, steps, dt, substeps,
                              bound, log_every, rows, late_start, tolerance,
-                             series + b * 3 * rows * N, signals + b * @LOG_SIZE@ * rows,
-                             acc + b * @ROWS@ * N, with_metrics, rho_final + b);
+                             series + b * 3 * rows * N, signals + b * SIGNALS * rows,
+                             acc + b * @ROWS@ * N, with_metrics, rho_final + b,
+                             noise + b * (steps + 1) * NOISE_ROW);
 }
 """
 
 
-# The privileged q̈ the robust law may read (codegen.laws.robust.PLANT_ACCELERATION).
-PLANT_ACCELERATION = """static void plant_acceleration(const double *plant_p, const double q[N],
+# The privileged q̈ the robust law may read (codegen.laws.robust.PLANT_ACCELERATION): the true
+# plant's at this sample for a candidate torque, as the drives will apply it over the period
+# (simulate._acceleration_oracle: the limits, or with the delay the torque already decided).
+PLANT_ACCELERATION = """static void plant_acceleration(const void *plant, const double q[N],
     const double dq[N], const double tau[N], double ddq[N])
 {
-    plant_forward(plant_p, q, dq, tau, ddq);
+    const loop_context *c = (const loop_context *)plant;
+    double applied[N];
+    (void)q;  /* what the law read; the true plant's q̈ is at its true state */
+    (void)dq;
+#ifdef DELAY
+    int i;
+    for (i = 0; i < N; ++i) applied[i] = c->delayed[i];
+    (void)tau;
+#else
+    limit(tau, c->previous, c->dt, applied);
+#endif
+    acceleration(c, c->t, c->x, c->x + N, applied, ddq);
 }
 """
 
 
-def loop_source(lib: Library, plant: str, *, privileged: bool, rho_index: int | None) -> str:
+def loop_source(
+    lib: Library,
+    plant: str,
+    *,
+    privileged: bool,
+    rho_index: int | None,
+    conditions: str = "#define NOISE_ROW 0",
+    extra_log: str = "(void)0;",
+    signals: int | None = None,
+    after: str = "",
+) -> str:
     """The translation unit: the controller's source (included by name, so the file compiled is
-    the file written), the plant's ``plant_forward`` text and the loop."""
+    the file written), the plant's ``plant_forward`` text (and ``after_forward``, the plant
+    after a payload change), the conditions' constants (:mod:`.conditions`) and the loop;
+    ``signals`` the rows logged per sample (the law's and the conditions')."""
+    log_size = f"{lib.prefix.upper()}_LOG_SIZE"
     values = {
         "SUM_SQ": ACC_SUM_SQ,
         "MAX": ACC_MAX,
@@ -208,6 +390,7 @@ def loop_source(lib: Library, plant: str, *, privileged: bool, rho_index: int | 
         "LATE_COUNT": ACC_LATE_COUNT,
         "LAST_OUT": ACC_LAST_OUT,
         "ROWS": RUNNING_ROWS,
+        "SATURATED": ACC_SATURATED,
         "OK": OK,
         "TORQUE_NOT_FINITE": TORQUE_NOT_FINITE,
         "STATE_NOT_FINITE": STATE_NOT_FINITE,
@@ -215,9 +398,10 @@ def loop_source(lib: Library, plant: str, *, privileged: bool, rho_index: int | 
         "PREFIX": lib.prefix,
         "LOG_SIZE": f"{lib.prefix.upper()}_LOG_SIZE",
         "ENTRY": ENTRY,
-        "SET_PLANT": "s.plant = plant_p;" if privileged else "(void)0;",
+        "SET_PLANT": "s.plant = &c;" if privileged else "(void)0;",
         "PLANT_ACCELERATION": PLANT_ACCELERATION if privileged else "",
         "RHO": "(void)0;" if rho_index is None else f"*rho_final = logged[{rho_index}];",
+        "EXTRA_LOG": extra_log,
     }
     text = LOOP
     for key, value in values.items():
@@ -227,7 +411,12 @@ def loop_source(lib: Library, plant: str, *, privileged: bool, rho_index: int | 
         f'#include "{lib.source_name}"\n\n'
         "/* == the plant (robustarm.codegen.plant_c) ========================================= */\n"
     )
-    return head + plant + "\n" + text
+    count = log_size if signals is None else str(signals)
+    middle = (
+        f"{after}\n\n/* == the conditions (robustarm.fast.conditions) == */\n{conditions}\n"
+        f"#define SIGNALS {count}\n"
+    )
+    return head + plant + "\n" + middle + text
 
 
 __all__ = ["ENTRY", "loop_source"]

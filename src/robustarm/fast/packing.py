@@ -8,7 +8,8 @@ writes — computed torque, the robust law (every ρ law, ε, V̇ source: the pl
 too, which only a simulated loop can give), PD+ and its gains, PD + gravity, PID + gravity,
 sliding mode, Slotine–Li — on a model of those families. Exact types are required: a subclass
 may change the arithmetic, so it takes the reference loop. The real-arm conditions (sensors, the
-delay, actuator limits, a disturbance, a payload change) run in the reference loop.
+delay, actuator limits, a disturbance, a payload change) are constants of the compiled loop
+(:mod:`.conditions`).
 
 A model's *packed parameters* are the numbers a batch may vary per run: a closed form's theta,
 a packed tree (:func:`~robustarm.models.tree.recursions.tree_pack.pack_tree`).
@@ -110,8 +111,6 @@ def prepare(plant: Plant, controller: Controller) -> Prepared | str:
         return str(missing)
     if type(plant) is not Plant:
         return f"no compiled form of the plant {type(plant).__name__}"
-    if plant.conditions:  # actuator limits, a disturbance, a payload change
-        return f"{', '.join(plant.conditions)}: run in the reference loop"
     model = pack_model(plant.model)
     if isinstance(model, str):
         return f"the plant's model: {model}"
@@ -122,6 +121,11 @@ def prepare(plant: Plant, controller: Controller) -> Prepared | str:
         return f"the controller's model: {packed}"
     if packed.fv.shape != model.fv.shape:
         return "the controller's model and the plant have different numbers of joints"
+    change = plant.payload_change
+    if change is not None:
+        after = pack_model(change.model)
+        if isinstance(after, str):
+            return f"the plant after its payload change: {after}"
     return Prepared(model, packed, controller)
 
 

@@ -33,14 +33,14 @@ def test_batch_key_groups_runs_that_differ_only_in_their_arms() -> None:
     assert batch_key(a) != batch_key(other_gain)
     assert batch_key(a) != batch_key(other_time)
     assert batch_key(experiment("seed_pd_gravity")) is not None  # every exported law compiles
-    assert batch_key(experiment("seed_noisy")) is None  # sensors: the reference loop
+    assert batch_key(experiment("seed_noisy")) != batch_key(a)  # conditions: a batch apart
 
 
 def test_chunk_metrics_equal_single_runs_in_order() -> None:
     experiments = [
         experiment("seed_adaptive_k1000", "plant.params.a1=1.2"),
         experiment("seed_pd_gravity"),  # another law, between two batch members
-        experiment("seed_noisy"),  # sensors: the reference loop
+        experiment("seed_noisy"),  # sensors, limits and a grasp: a batch of its own
         experiment("seed_adaptive_k1000", "plant.params.m_l1=35", "simulation.q0=[0.2, -0.1]"),
         experiment("seed_ct_uncertain", "plant.params.a2=0.8"),  # a batch of its own
         experiment("seed_adaptive_k1000_eps007"),
@@ -59,17 +59,20 @@ def test_chunk_metrics_equal_single_runs_in_order() -> None:
     assert math.isclose(rows[1]["t_final"], 0.3)
 
 
-def test_conditions_take_the_reference_loop_and_trees_batch() -> None:
+def test_conditions_batch_apart_and_trees_batch() -> None:
     noisy = experiment("seed_noisy", "simulation.t_final=0.05")
     delayed = experiment("seed_adaptive_k1000", "simulation.delay_samples=1")
-    assert batch_key(noisy) is None and batch_key(delayed) is None
+    other_seed = experiment("seed_noisy", "simulation.t_final=0.05", "simulation.noise_seed=7")
+    assert batch_key(noisy) is not None and batch_key(delayed) is not None
+    assert batch_key(delayed) != batch_key(experiment("seed_adaptive_k1000"))
+    assert batch_key(noisy) == batch_key(other_seed)  # the seed is a per-run row
     panda = [
         experiment("panda_computed_torque", "simulation.t_final=0.05"),
         experiment("panda_computed_torque", "simulation.t_final=0.05", "plant.payload=0.5"),
     ]
     assert batch_key(panda[0]) is not None and batch_key(panda[0]) == batch_key(panda[1])
-    rows = chunk_metrics([*panda, noisy, delayed])
-    for e, row in zip([*panda, noisy, delayed], rows, strict=True):
+    rows = chunk_metrics([*panda, noisy, delayed, other_seed])
+    for e, row in zip([*panda, noisy, delayed, other_seed], rows, strict=True):
         single = run_simulation(e.plant, e.controller, e.trajectory, e.options).metrics()
         assert close(row["rms_error"], single["rms_error"]), e.config.name
     assert not close(rows[0]["rms_error"], rows[1]["rms_error"])  # the payload mattered

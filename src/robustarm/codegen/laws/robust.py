@@ -71,7 +71,7 @@ def _rho_update(law: object) -> tuple[list[str], list[str], list[tuple[str, str]
 # V̇ of eq. 3.23 from the plant's true q̈ (``vdot_source = "plant_acceleration"``): a signal
 # of the simulation only, so only the compiled loop asks for it; it defines the function.
 PLANT_ACCELERATION = (
-    "static void plant_acceleration(const double *plant_p, const double q[N], const double dq[N],",
+    "static void plant_acceleration(const void *plant, const double q[N], const double dq[N],",
     "    const double tau[N], double ddq[N]);  /* defined by the simulated loop */",
 )
 PRIVILEGED_VDOT = (
@@ -194,7 +194,7 @@ def robust_code(controller: RobustInverseDynamics, *, simulated: bool = False) -
             f"double z[{n}];  /* z = DᵀQξ */",
             f"double w[{n}];  /* the robust term w [rad/s²] */",
             *(
-                ("const double *plant;  /* the simulated plant's parameters */",)
+                ("const void *plant;  /* the simulated plant, for its true q̈ */",)
                 if privileged and simulated
                 else ()
             ),

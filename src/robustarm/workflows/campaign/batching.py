@@ -4,8 +4,9 @@ A campaign's runs mostly share a controller design and differ in the sampled pla
 controller's model) parameters. Such runs are one :func:`~robustarm.fast.simulate_batch` call:
 the parameters become rows of ``plant_params`` / ``model_params`` and the metrics are computed
 while the runs go, with no series stored. Closed-form arms and Pinocchio trees batch alike;
-runs that the compiled engine cannot run (the baselines, sensors, a delay, actuator limits, a
-disturbance, a payload change) go through :func:`robustarm.simulate.simulate` one by one.
+runs that the compiled engine cannot run (a law or model without a C form) go through
+:func:`robustarm.simulate.simulate` one by one. Real-arm conditions batch too: runs that share
+them batch together, each with its own sensor noise seed.
 
 A key includes the packed parameters' length, so trees of different sizes never share a batch.
 
@@ -39,10 +40,7 @@ def _bytes(*arrays: Any) -> tuple[bytes, ...]:
 
 def _packed(experiment: Experiment) -> Prepared | None:
     """The compiled loop's plant and controller, or None where the run needs the reference
-    loop (sensors and the computation delay are simulate options the batch path lacks)."""
-    options = experiment.options
-    if (options.sensors is not None and options.sensors.active) or options.delay_samples:
-        return None
+    loop."""
     packed = prepare(experiment.plant, experiment.controller)
     return None if isinstance(packed, str) else packed
 
@@ -67,11 +65,21 @@ def _key(experiment: Experiment, packed: Packed | None) -> Hashable | None:
         return None
     plant = packed.plant
     options = experiment.options
+    sensors = options.sensors
+    if sensors is not None:  # each run draws its own noise: the seed is a per-run row
+        sensors = dataclasses.replace(sensors, seed=0)
+    conditions = description(
+        sensors, options.delay_samples, experiment.plant.actuators,
+        experiment.plant.disturbance, experiment.plant.payload_change,
+    )  # fmt: skip
+    if conditions is None:
+        return None
     return (
         plant.family,
         plant.theta.shape,
         _bytes(plant.fv, plant.fs),
         design,
+        conditions,
         # The references are computed from the trajectory's config (a frozen dataclass).
         repr(experiment.config.trajectory),
         tuple(
@@ -123,6 +131,11 @@ def _batch_metrics(
         dq0=_initial(experiments, "dq0", n),
         keep_series=False,
         threads=threads,
+        sensors=options.sensors,
+        delay_samples=options.delay_samples,
+        noise_seeds=[
+            0 if e.options.sensors is None else e.options.sensors.seed for e in experiments
+        ],
     )
     out = []
     for b in range(batch.size):
