@@ -11,7 +11,7 @@ controller objects and runs anything that follows the protocols. The *compiled* 
 takes it whenever it can (a C compiler found, every part with a C form) and gives the same
 Result to rounding.
 
-Real-hardware conditions (docs/conditions.md) run in the reference loop only: sensors (noise,
+Real-hardware conditions (docs/conditions.md) run in both engines: sensors (noise,
 quantization, differenced velocity), a one-sample computation delay, and the plant's actuator
 limits, disturbance and payload change. Within one sample they act in the order
 measure → controller → delay → rate limit → torque limit → plant + disturbance.

@@ -20,9 +20,19 @@ from robustarm.output.folders import MARKER
 @pytest.mark.parametrize(
     ("arguments", "said"),
     [
-        # The reference loop (sensors) over 300 s takes minutes: it is surely still running.
-        (["run", "seed_noisy", "--set", "simulation.t_final=300"], "nothing was written to"),
-        (["compare", "seed_noisy_compare"], "nothing was written to"),  # 13 reference runs
+        # 300 s of 50 RK4 substeps a sample (15 M plant steps, compiled): surely still running.
+        (
+            [
+                "run",
+                "seed_noisy",
+                "--set",
+                "simulation.t_final=300",
+                "--set",
+                "simulation.substeps=50",
+            ],
+            "nothing was written to",
+        ),
+        (["compare", "seed_noisy_compare"], "nothing was written to"),  # 13 runs and overlays
         (["reproduce"], "the figures already made are kept in"),
     ],
     ids=["run", "compare", "reproduce"],
