@@ -41,7 +41,7 @@ Checklists (docs/design.md has the same, with the reasons)
 
 A new law runs in the reference engine (``engine="auto"`` falls back by itself); its compiled
 form is its C emitter in ``codegen/laws/`` (the same text ``export`` writes), registered in
-``codegen/laws/__init__.py`` and listed in ``fast/packing.py``.
+``EMITTERS`` of ``codegen/laws/__init__.py``, which is also the compiled engine's list.
 
 **A model family**: ``models/<family>/`` with an ``__init__.py`` that names its public API; a
 class that follows :class:`~robustarm.models.base.Model` (C in the Christoffel form, parameters a

@@ -78,18 +78,10 @@ def pack_model(model: Any) -> PackedModel | str:
 
 
 def _laws() -> tuple[type, ...]:
-    from robustarm.control import (
-        ComputedTorque,
-        PDGravity,
-        PDPlus,
-        RobustInverseDynamics,
-        SlidingMode,
-        SlotineLi,
-    )
-    from robustarm.control.pid import PIDGravity
+    """The laws with a C emitter (exact types: a subclass may change the arithmetic)."""
+    from robustarm.codegen.laws import EMITTERS
 
-    return (ComputedTorque, RobustInverseDynamics, PDPlus, PDGravity, PIDGravity, SlidingMode,
-            SlotineLi)  # fmt: skip
+    return tuple(EMITTERS)
 
 
 @dataclass(frozen=True)

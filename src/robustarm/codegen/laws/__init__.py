@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from robustarm.codegen.laws.common import HELPERS, LawCode, Signal
@@ -20,7 +21,20 @@ from robustarm.control import (
 from robustarm.control.pid import PIDGravity
 from robustarm.resources import ConfigError
 
-__all__ = ["HELPERS", "LawCode", "Signal", "law_code", "refuse_privileged"]
+__all__ = ["EMITTERS", "HELPERS", "LawCode", "Signal", "law_code", "refuse_privileged"]
+
+
+# Each law's C emitter, by the law's class: the one list of what export writes and the compiled
+# engine runs (robustarm.fast.packing reads it). A new law's emitter joins it here.
+EMITTERS: dict[type, Callable[[Any, int, bool], LawCode]] = {
+    RobustInverseDynamics: lambda c, p, simulated: robust_code(c, simulated=simulated),
+    ComputedTorque: lambda c, p, simulated: computed_torque_code(c),
+    PDGravity: lambda c, p, simulated: pd_gravity_code(c),
+    PIDGravity: lambda c, p, simulated: pid_gravity_code(c),
+    PDPlus: lambda c, p, simulated: pd_plus_code(c),
+    SlidingMode: lambda c, p, simulated: sliding_mode_code(c),
+    SlotineLi: lambda c, p, simulated: slotine_li_code(c, p),
+}
 
 
 def law_code(controller: Any, regressor_size: int = 0, *, simulated: bool = False) -> LawCode:
@@ -35,19 +49,7 @@ def law_code(controller: Any, regressor_size: int = 0, *, simulated: bool = Fals
             f"controller: {type(controller).__name__} reads the plant's true acceleration, a "
             "privileged simulation signal no robot has"
         )
-    match controller:
-        case RobustInverseDynamics():
-            return robust_code(controller, simulated=simulated)
-        case ComputedTorque():
-            return computed_torque_code(controller)
-        case PDGravity():
-            return pd_gravity_code(controller)
-        case PIDGravity():
-            return pid_gravity_code(controller)
-        case PDPlus():
-            return pd_plus_code(controller)
-        case SlidingMode():
-            return sliding_mode_code(controller)
-        case SlotineLi():
-            return slotine_li_code(controller, regressor_size)
+    for law, emit in EMITTERS.items():  # a subclass exports as its law (export's rule)
+        if isinstance(controller, law):
+            return emit(controller, regressor_size, simulated)
     raise ConfigError(f"controller: a {type(controller).__name__} cannot be exported")
