@@ -79,6 +79,7 @@ nav:
       - Choices where the seed is silent: choices.md
   - How-to guides:
       - A URDF robot: howto/urdf.md
+      - MuJoCo as the plant: howto/mujoco.md
       - A wrong model: howto/wrong-model.md
       - Real-arm conditions: conditions.md
       - A campaign on a Dask cluster: howto/dask.md

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -34,6 +35,9 @@ class Plant:
     actuators: Actuators | None = None
     disturbance: Disturbance | None = None
     payload_change: PayloadChange | None = None
+    # Another physics engine stepping the plant (robustarm.mujoco_plant.MujocoEngine), or None:
+    # robustarm's own forward dynamics and RK4.
+    engine: Any = None
 
     def __post_init__(self) -> None:
         # The model's own forward dynamics (a Pinocchio tree's ABA), looked up once.
@@ -78,6 +82,8 @@ class Plant:
             out.append("a torque disturbance")
         if self.payload_change is not None:
             out.append(f"a payload change at t = {self.payload_change.time:g} s")
+        if self.engine is not None:
+            out.append("a MuJoCo plant")
         return tuple(out)
 
     def at(self, t: float) -> Plant:
@@ -117,6 +123,8 @@ class Plant:
         disturbance = self.disturbance_at(t)
         if disturbance is not None:
             tau = tau + disturbance
+        if self.engine is not None:
+            return self.engine.acceleration(q, dq, tau)
         own = self._own_forward  # type: ignore[attr-defined]
         if own is not None:
             return own(q, dq, tau)

@@ -279,6 +279,7 @@ def _simulate_reference(
     previous: Array = np.zeros(n)
     pending: Array = np.zeros(n)
     status, stop = OK, steps + 1
+    mujoco_run = None if plant.engine is None else plant.engine.new_run()
     with np.errstate(all="ignore"):  # a diverging run is reported, not warned about
         for k in range(steps + 1):
             t = k * dt_control
@@ -316,9 +317,13 @@ def _simulate_reference(
             tau_held = log_tau[k].copy()
             previous = tau_held
             x = np.concatenate([q, dq])
-            dynamics = _held_dynamics(segment, tau_held)
-            for j in range(substeps):
-                x = rk4_step_timed(dynamics, t + j * h, x, h)
+            if mujoco_run is not None:  # MuJoCo's own RK4 steps the plant (mujoco_plant.py)
+                x = segment.engine.advance(mujoco_run, x, tau_held, t, h, substeps,
+                                           segment.disturbance_at)  # fmt: skip
+            else:
+                dynamics = _held_dynamics(segment, tau_held)
+                for j in range(substeps):
+                    x = rk4_step_timed(dynamics, t + j * h, x, h)
             status = state_status(x, divergence_bound)
             if status != OK:
                 stop = k + 1

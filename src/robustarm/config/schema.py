@@ -43,6 +43,17 @@ class FrictionConfig:
 
 
 @dataclass(frozen=True)
+class MujocoConfig:
+    """What MuJoCo adds to a MuJoCo plant (``plant.engine = "mujoco"``), per joint (empty: 0):
+    joint damping [N·m·s/rad], dry friction loss [N·m] (MuJoCo's frictionloss, solved as a
+    constraint) and armature [kg·m²] (added to the tree's own)."""
+
+    damping: tuple[float, ...] = ()  # (n,) joint damping [N·m·s/rad]
+    frictionloss: tuple[float, ...] = ()  # (n,) MuJoCo's dry friction [N·m]
+    armature: tuple[float, ...] = ()  # (n,) rotor inertia [kg·m²], added to the tree's
+
+
+@dataclass(frozen=True)
 class BodyConfig:
     """A rigid body fixed in a joint's frame: mass [kg], centre of mass [m], inertia about the
     centre of mass [kg·m²] (3 values for a diagonal tensor, or a 3×3 matrix)."""
@@ -105,6 +116,8 @@ class PlantConfig:
     break the triangle inequality, a tensor not positive semidefinite) get their principal
     moments replaced by their mean, with a warning naming each (MuJoCo's ``balanceinertia``);
     without it such a plant is refused.
+    engine : ``"robustarm"`` (its forward dynamics and RK4) or ``"mujoco"``: the same tree
+    compiled and stepped by MuJoCo (a URDF or a built-in tree robot), with [plant.mujoco].
     """
 
     robot: str = "two_link"
@@ -117,6 +130,8 @@ class PlantConfig:
     payload: float = 0.0
     payload_change: PayloadChangeConfig | None = None
     balance_inertia: bool = False  # repair a URDF's inconsistent link inertias (see above)
+    engine: Literal["robustarm", "mujoco"] = "robustarm"  # which physics steps the plant
+    mujoco: MujocoConfig = field(default_factory=MujocoConfig)  # damping, frictionloss, armature
 
 
 @dataclass(frozen=True)

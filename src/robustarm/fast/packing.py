@@ -103,6 +103,8 @@ def prepare(plant: Plant, controller: Controller) -> Prepared | str:
         return str(missing)
     if type(plant) is not Plant:
         return f"no compiled form of the plant {type(plant).__name__}"
+    if plant.engine is not None:
+        return "a MuJoCo plant: MuJoCo steps it, the reference loop drives it"
     model = pack_model(plant.model)
     if isinstance(model, str):
         return f"the plant's model: {model}"

@@ -68,7 +68,28 @@ def build_plant(config: ExperimentConfig, model: Model, after_change: Model | No
         change = _checked(
             "plant.payload_change", lambda: PayloadChange(time=grasp.time, model=model_after)
         )
-    return Plant(model, actuators=actuators, disturbance=disturbance, payload_change=change)
+    engine = None
+    if config.plant.engine == "mujoco":
+        engine = _mujoco(config, model, change)
+    return Plant(model, actuators=actuators, disturbance=disturbance, payload_change=change,
+                 engine=engine)  # fmt: skip
+
+
+def _mujoco(config: ExperimentConfig, model: Model, change: Any) -> Any:
+    """The MuJoCo engine of a tree plant, or ConfigError saying what MuJoCo can take."""
+    from robustarm.models.tree.model import PinocchioModel
+    from robustarm.mujoco_plant import MujocoEngine
+
+    if not isinstance(model, PinocchioModel):
+        raise ConfigError(
+            f"plant.engine = 'mujoco' needs a rigid-body tree, not a {type(model).__name__}: a "
+            "URDF, or a built-in tree robot (two_link_pinocchio, scara_pinocchio, panda, ur5)"
+        )
+    if change is not None:
+        raise ConfigError("plant.engine = 'mujoco': a payload change is not supported there yet")
+    m = config.plant.mujoco
+    return MujocoEngine.from_tree(model, damping=m.damping, frictionloss=m.frictionloss,
+                                  armature=m.armature)  # fmt: skip
 
 
 def _short(values: tuple[float, ...]) -> str:

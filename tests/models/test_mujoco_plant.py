@@ -1,0 +1,95 @@
+"""MuJoCo as an independent plant: the same tree compiled and stepped by MuJoCo."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+
+from robustarm.cli import main
+from robustarm.config import ConfigError, load_experiment
+from robustarm.config.builders import build
+from robustarm.experiments import resolve_experiment
+from robustarm.simulate import run_simulation
+
+# The seed's arm as a rigid-body tree, plant and (the right) model: MuJoCo takes trees only.
+TWO_LINK_TREE = Path(__file__).with_name("two_link_tree.toml")
+
+
+def _pair(name: str, *sets: str):  # type: ignore[no-untyped-def]
+    robustarm = build(load_experiment(resolve_experiment(name), sets))
+    mujoco = build(load_experiment(resolve_experiment(name), (*sets, "plant.engine=mujoco")))
+    return robustarm, mujoco
+
+
+def _run(e):  # type: ignore[no-untyped-def]
+    return run_simulation(e.plant, e.controller, e.trajectory, e.options)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("name", "sets"),
+    [
+        (str(TWO_LINK_TREE), ()),
+        ("seed_scara_k1000", ("controller.epsilon=0.07",)),
+        ("panda_computed_torque", ("simulation.t_final=10",)),
+    ],
+    ids=["two_link", "scara_tree", "panda"],
+)
+def test_mujoco_and_robustarm_plants_agree_without_damping_or_friction(name: str, sets) -> None:
+    """Friction, damping and armature off, MuJoCo's RK4 at the same step: 10 s within 1e-6 rad
+    (measured: 6e-16 to 2e-15 rad)."""
+    ours, theirs = _pair(name, *sets)
+    assert theirs.plant.engine is not None and ours.plant.engine is None
+    a, b = _run(ours), _run(theirs)
+    assert a.t[-1] == pytest.approx(10.0) and not a.diverged and not b.diverged
+    assert np.max(np.abs(a.q - b.q)) <= 1e-6
+
+
+def test_damping_friction_loss_and_armature_change_the_plant() -> None:
+    sets = ("simulation.t_final=1", "plant.mujoco.damping=[2, 1, 1, 1, 0.5, 0.5, 0.5]",
+            "plant.mujoco.frictionloss=[1, 1, 1, 1, 0.3, 0.3, 0.3]",
+            "plant.mujoco.armature=[0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05]")  # fmt: skip
+    ours, theirs = _pair("panda_computed_torque", *sets)
+    assert 'damping="2.0"' in theirs.plant.engine.xml
+    a, b = _run(ours), _run(theirs)
+    assert not b.diverged and np.max(np.abs(a.q - b.q)) > 1e-4
+
+
+def test_the_mjcf_escapes_names_and_compiles() -> None:
+    from robustarm.models.robots import load_robot
+    from robustarm.models.tree.mjcf import tree_mjcf
+
+    tree = load_robot("panda")
+    xml = tree_mjcf(tree)
+    assert xml.count("<body ") == 7 and 'integrator="RK4"' in xml and 'contact="disable"' in xml
+    with pytest.raises(ConfigError, match=r"damping has 2 values: expected 7"):
+        tree_mjcf(tree, damping=(1.0, 2.0))
+
+
+@pytest.mark.parametrize(
+    ("sets", "said"),
+    [
+        (
+            ("plant.engine=mujoco", "plant.robot=two_link"),
+            "needs a rigid-body tree, not a TwoLinkArm",
+        ),
+        (("plant.engine=mujoco", "plant.mujoco.armature=[1]"), "armature has 1 values: expected 2"),
+        (("plant.engine=bullet",), "plant.engine"),
+    ],
+    ids=["closed_form", "bad_length", "unknown_engine"],
+)
+def test_bad_mujoco_plants_are_one_line_exit_2_and_nothing_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], sets: tuple[str, ...], said: str
+) -> None:
+    out = tmp_path / "run"
+    argv = ["run", str(TWO_LINK_TREE), "--out", str(out)]
+    for s in sets:
+        argv += ["--set", s]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and said in err[0], err
+    assert not out.exists()
