@@ -79,13 +79,12 @@ class MujocoEngine:
         data.qpos[:] = x[:n]
         data.qvel[:] = x[n:]
         for j in range(substeps):
-            force = np.asarray(tau, dtype=float)
             extra = None if disturbance is None else disturbance(t + j * h)
-            if extra is not None:
-                force = force + extra
-            data.qfrc_applied[:] = force
+            data.qfrc_applied[:] = tau if extra is None else tau + extra
             mujoco.mj_step(self.model, data)
-        return np.concatenate([data.qpos, data.qvel])
+        out = np.empty(2 * n)
+        out[:n], out[n:] = data.qpos, data.qvel
+        return out
 
     def acceleration(self, q: Array, dq: Array, tau: Array) -> Array:
         """MuJoCo's q̈ at (q, q̇) under τ (its forward dynamics, damping and armature included)."""

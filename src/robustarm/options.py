@@ -7,8 +7,6 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.kernels import kernel
-
 # How a run ended: the codes the compiled loop returns and the reference loop uses alike.
 OK, TORQUE_NOT_FINITE, STATE_NOT_FINITE, BOUND_EXCEEDED = 0, 1, 2, 3
 STATUS_NAMES = ("ok", "torque not finite", "state not finite", "bound exceeded")
@@ -17,26 +15,20 @@ STATUS_NAMES = ("ok", "torque not finite", "state not finite", "bound exceeded")
 CONDITION_SIGNALS = ("q_measured", "dq_measured", "tau_command", "saturated", "tau_disturbance")
 
 
-@kernel
 def torque_status(tau: Any) -> int:
     """The rule on the torque at each sample, in both engines: TORQUE_NOT_FINITE where an
-    entry of τ (n,) is NaN or infinite, else OK."""
-    for i in range(tau.shape[0]):
-        if not np.isfinite(tau[i]):
-            return TORQUE_NOT_FINITE
-    return OK
+    entry of τ (n,) is NaN or infinite, else OK (the compiled loop's C: fast/loop_c.py)."""
+    return OK if np.isfinite(tau).all() else TORQUE_NOT_FINITE
 
 
-@kernel
 def state_status(x: Any, bound: float) -> int:
     """The rule on the state after each sample period, in both engines: STATE_NOT_FINITE where
-    an entry of x = [q; q̇] is NaN or infinite, BOUND_EXCEEDED where max |x| > bound, else OK."""
-    largest = 0.0
-    for i in range(x.shape[0]):
-        if not np.isfinite(x[i]):
-            return STATE_NOT_FINITE
-        largest = max(largest, abs(x[i]))
-    return BOUND_EXCEEDED if largest > bound else OK
+    an entry of x = [q; q̇] is NaN or infinite, BOUND_EXCEEDED where max |x| > bound, else OK
+    (the compiled loop's C: fast/loop_c.py)."""
+    x = np.asarray(x)
+    if not np.isfinite(x).all():
+        return STATE_NOT_FINITE
+    return BOUND_EXCEEDED if float(np.abs(x).max(initial=0.0)) > bound else OK
 
 
 def divergence_message(status: int, k: int, dt_control: float, bound: float) -> str:

@@ -196,6 +196,8 @@ def run_simulation(
         raise ValueError(f"engine='compiled' cannot run this: {packed}")
     if isinstance(packed, str) and engine == "auto":
         _say_once_if_no_compiler(packed)
+        if plant.engine is not None:  # MuJoCo steps the plant: the exported C controls it
+            controller = _exported_controller(controller)
     if not isinstance(packed, str):
         from robustarm.fast import engine as fast_engine
         from robustarm.resources import ConfigError
@@ -211,6 +213,24 @@ def run_simulation(
     return _simulate_reference(
         plant, controller, trajectory, options, q=q, dq=dq, sensors=sensors, progress=progress
     )
+
+
+def _exported_controller(controller: Controller) -> Controller:
+    """``controller``'s exported C library in its place where it has one (not the privileged
+    V̇, which only the compiled loop can give), else ``controller`` itself."""
+    from robustarm.fast import packing
+
+    if type(controller) not in packing._laws() or getattr(controller, "needs_plant_acceleration",
+                                                          False):  # fmt: skip
+        return controller
+    from robustarm.fast.controller_lib import CompiledController
+    from robustarm.fast.toolchain import CompilerMissingError
+    from robustarm.resources import ConfigError
+
+    try:
+        return CompiledController(controller)
+    except (CompilerMissingError, ConfigError):
+        return controller
 
 
 @functools.cache

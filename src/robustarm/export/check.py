@@ -9,7 +9,6 @@ its torque from the same inputs. The figure is the largest over the run of
 
 from __future__ import annotations
 
-import ctypes
 import shutil
 import subprocess
 from dataclasses import dataclass, field
@@ -22,6 +21,7 @@ from robustarm.codegen.source import Library
 from robustarm.config.builders import Experiment
 from robustarm.control.base import logged_signals
 from robustarm.export.build_files import CFLAGS
+from robustarm.fast.controller_lib import CLibrary
 from robustarm.simulate import run_simulation
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -60,46 +60,6 @@ def compile_shared(lib: Library, folder: Path, *, cxx: bool = False) -> Path:
         first = next((x for x in done.stderr.splitlines() if "error" in x), done.stderr.strip())
         raise RuntimeError(f"{cc} failed on {lib.source_name}: {first}")
     return out
-
-
-_DOUBLES = ctypes.POINTER(ctypes.c_double)
-
-
-class CLibrary:
-    """The compiled controller through ctypes: one state buffer, init/step/log."""
-
-    def __init__(self, path: Path, prefix: str, n: int) -> None:
-        self.dll = ctypes.CDLL(str(path))
-        self.n = n
-        size = getattr(self.dll, f"{prefix}_state_size")
-        size.restype = ctypes.c_ulong
-        self.state = ctypes.create_string_buffer(int(size()))
-        self._init = getattr(self.dll, f"{prefix}_init")
-        self._step = getattr(self.dll, f"{prefix}_step")
-        self._step.restype = ctypes.c_int
-        self._step.argtypes = [ctypes.c_void_p, ctypes.c_double, *[_DOUBLES] * 6]
-        self._log = getattr(self.dll, f"{prefix}_log")
-        names = getattr(self.dll, f"{prefix}_log_names")
-        names.restype = ctypes.c_char_p
-        self.log_names = names().decode().split(",")
-        self._log_buffer = (ctypes.c_double * len(self.log_names))()
-        self._tau = (ctypes.c_double * n)()
-
-    @staticmethod
-    def _ptr(x: Array) -> Any:
-        return np.ascontiguousarray(x, dtype=float).ctypes.data_as(_DOUBLES)
-
-    def init(self, q0: Array, dq0: Array) -> None:
-        self._init(self.state, self._ptr(q0), self._ptr(dq0))
-
-    def step(self, t: float, q: Array, dq: Array, ref: Reference) -> tuple[Array, int]:
-        args = [np.ascontiguousarray(x, dtype=float) for x in (q, dq, ref.q, ref.dq, ref.ddq)]
-        status = self._step(self.state, t, *(a.ctypes.data_as(_DOUBLES) for a in args), self._tau)
-        return np.array(self._tau[:]), int(status)
-
-    def log(self) -> Array:
-        self._log(self.state, self._log_buffer)
-        return np.array(self._log_buffer[:])
 
 
 @dataclass

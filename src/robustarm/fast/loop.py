@@ -191,7 +191,8 @@ def description(*parts: Any) -> str | None:
 _LOADED: dict[str, CompiledLoop] = {}
 
 
-def _index(name: str) -> Path:
+def index_path(name: str) -> Path:
+    """Where the index names the folder built for a description."""
     return toolchain.cache_root() / "index" / name
 
 
@@ -220,7 +221,7 @@ def compiled_loop(
     if name is not None and name in _LOADED:
         return _LOADED[name]
     if name is not None:
-        with_index = _index(name)
+        with_index = index_path(name)
         if with_index.is_file():
             folder = Path(with_index.read_text(encoding="utf-8").strip())
             if (folder / toolchain.LIBRARY).is_file():
@@ -256,14 +257,14 @@ def compiled_loop(
     loop = CompiledLoop(toolchain.load(path), plant_model.n, log_size, varying, path.parent,
                         lib.source, conditions)  # fmt: skip
     if name is not None:
-        _record(name, path.parent)
+        record(name, path.parent)
         _LOADED[name] = loop
     return loop
 
 
-def _record(name: str, folder: Path) -> None:
+def record(name: str, folder: Path) -> None:
     """Remember which built loop a description names (atomically: readers see all or none)."""
-    index = _index(name)
+    index = index_path(name)
     index.parent.mkdir(parents=True, exist_ok=True)
     temporary = index.with_name(f".{index.name}.{os.getpid()}")
     temporary.write_text(str(folder), encoding="utf-8")
