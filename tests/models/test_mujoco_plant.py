@@ -93,3 +93,20 @@ def test_bad_mujoco_plants_are_one_line_exit_2_and_nothing_written(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and said in err[0], err
     assert not out.exists()
+
+
+def test_a_mujoco_plant_is_controlled_by_the_exported_c_law() -> None:
+    """engine="auto" puts the law's exported library in the controller's place (the C that the
+    robot runs); it agrees with the Python law (engine="reference") on the same MuJoCo plant."""
+    import importlib
+
+    from robustarm.fast.controller_lib import CompiledController
+
+    simulate_module = importlib.import_module("robustarm.simulate")
+    _, theirs = _pair("panda_computed_torque", "simulation.t_final=1")
+    assert isinstance(simulate_module._exported_controller(theirs.controller), CompiledController)
+    c_law = _run(theirs)
+    python_law = run_simulation(theirs.plant, theirs.controller, theirs.trajectory,
+                                theirs.options, engine="reference")  # fmt: skip
+    np.testing.assert_allclose(c_law.q, python_law.q, rtol=0, atol=1e-9)
+    assert sorted(c_law.signals) == sorted(python_law.signals)
