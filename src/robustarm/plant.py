@@ -35,8 +35,8 @@ class Plant:
     actuators: Actuators | None = None
     disturbance: Disturbance | None = None
     payload_change: PayloadChange | None = None
-    # Another physics engine stepping the plant (robustarm.mujoco_plant.MujocoEngine), or None:
-    # robustarm's own forward dynamics and RK4.
+    # Another physics engine stepping the plant (models.tree.mujoco_engine.MujocoEngine), or
+    # None: robustarm's own forward dynamics and RK4.
     engine: Any = None
 
     def __post_init__(self) -> None:

@@ -220,8 +220,8 @@ def _exported_controller(controller: Controller) -> Controller:
     V̇, which only the compiled loop can give), else ``controller`` itself."""
     from robustarm.fast import packing
 
-    if type(controller) not in packing._laws() or getattr(controller, "needs_plant_acceleration",
-                                                          False):  # fmt: skip
+    privileged = getattr(controller, "needs_plant_acceleration", False)
+    if type(controller) not in packing.laws_with_c() or privileged:
         return controller
     from robustarm.fast.controller_lib import CompiledController
     from robustarm.fast.toolchain import CompilerMissingError
@@ -337,7 +337,7 @@ def _simulate_reference(
             tau_held = log_tau[k].copy()
             previous = tau_held
             x = np.concatenate([q, dq])
-            if mujoco_run is not None:  # MuJoCo's own RK4 steps the plant (mujoco_plant.py)
+            if mujoco_run is not None:  # MuJoCo steps the plant (models/tree/mujoco_engine.py)
                 x = segment.engine.advance(mujoco_run, x, tau_held, t, h, substeps,
                                            segment.disturbance_at)  # fmt: skip
             else:

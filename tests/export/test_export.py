@@ -210,10 +210,20 @@ def test_without_a_compiler_the_check_says_so_and_skips(
 ) -> None:
     from robustarm.export import check
     from robustarm.export.command import run_export
+    from robustarm.fast import toolchain
 
     monkeypatch.setattr(check.shutil, "which", lambda name: None)
-    config = load_experiment(resolve_experiment("seed_pd_gravity"), ("simulation.t_final=0.01",))
-    files, lines, passed = run_export(config, tmp_path / "out", version=__version__, check=True)
+    monkeypatch.setattr(toolchain.shutil, "which", lambda name: None)  # the one discovery
+    monkeypatch.setattr(toolchain, "zig_compiler", lambda: None)
+    monkeypatch.delenv("CC", raising=False)
+    toolchain.compiler.cache_clear()
+    try:
+        config = load_experiment(resolve_experiment("seed_pd_gravity"),
+                                 ("simulation.t_final=0.01",))  # fmt: skip
+        files, lines, passed = run_export(config, tmp_path / "out", version=__version__,
+                                          check=True)  # fmt: skip
+    finally:
+        toolchain.compiler.cache_clear()
     assert passed and "seed_pd_gravity_controller.c" in files
     assert lines == ["C++ not checked: no C++ compiler (g++, c++) on PATH",
-                     "check skipped: no C compiler (cc, gcc or clang) on PATH"]  # fmt: skip
+                     f"check skipped: {toolchain.INSTALL}"]  # fmt: skip

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pytest
@@ -79,8 +80,9 @@ def test_the_mjcf_escapes_names_and_compiles() -> None:
         ),
         (("plant.engine=mujoco", "plant.mujoco.armature=[1]"), "armature has 1 values: expected 2"),
         (("plant.engine=bullet",), "plant.engine"),
+        (("plant.engine=mujoco", "plant.mujoco.damping=[-1, 0]"), "expected finite values >= 0"),
     ],
-    ids=["closed_form", "bad_length", "unknown_engine"],
+    ids=["closed_form", "bad_length", "unknown_engine", "negative_damping"],
 )
 def test_bad_mujoco_plants_are_one_line_exit_2_and_nothing_written(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], sets: tuple[str, ...], said: str
@@ -110,3 +112,28 @@ def test_a_mujoco_plant_is_controlled_by_the_exported_c_law() -> None:
                                 theirs.options, engine="reference")  # fmt: skip
     np.testing.assert_allclose(c_law.q, python_law.q, rtol=0, atol=1e-9)
     assert sorted(c_law.signals) == sorted(python_law.signals)
+
+
+def test_hostile_link_names_stay_names_in_the_mjcf(tmp_path: Path) -> None:
+    """A URDF's names reach the MJCF as quoted XML attributes: quotes, angle brackets, a comment
+    terminator and a line break cannot end the attribute or add an element."""
+    import xml.etree.ElementTree as ET
+
+    from robustarm.models.tree.build import from_urdf
+    from robustarm.models.tree.mjcf import tree_mjcf
+
+    hostile = 'j"1 --><body name="x"/>\n<!--'
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(f"""<robot name="arm">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="2"/><origin xyz="0.5 0 0"/>
+    <inertia ixx="0.01" iyy="0.05" izz="0.05" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name={quoteattr(hostile)} type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="10"/></joint>
+</robot>""", encoding="utf-8")  # fmt: skip
+    xml = tree_mjcf(from_urdf(urdf))
+    bodies = ET.fromstring(xml).findall(".//body")
+    assert len(bodies) == 1 and bodies[0].get("name") == hostile
+    import mujoco
+
+    mujoco.MjModel.from_xml_string(xml)  # and MuJoCo compiles it

@@ -21,7 +21,9 @@ from robustarm.codegen.source import Library
 from robustarm.config.builders import Experiment
 from robustarm.control.base import logged_signals
 from robustarm.export.build_files import CFLAGS
+from robustarm.fast import toolchain
 from robustarm.fast.controller_lib import CLibrary
+from robustarm.fast.toolchain import CompilerMissingError
 from robustarm.simulate import run_simulation
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -30,15 +32,10 @@ TOLERANCE = 1e-10
 TORQUE_FLOOR = 1e-9  # N·m: below this a torque difference is compared absolutely
 
 
-class CompilerMissingError(RuntimeError):
-    """No C compiler on this machine: the check cannot run (and says so)."""
-
-
-def compiler() -> str:
-    found = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
-    if found is None:
-        raise CompilerMissingError("no C compiler (cc, gcc or clang) on PATH")
-    return found
+def compiler() -> list[str]:
+    """The machine's C compiler, as the compiled engine finds it ($CC, cc, gcc, clang, or the
+    ziglang package's); CompilerMissingError saying what to install where there is none."""
+    return list(toolchain.compiler())
 
 
 def compile_shared(lib: Library, folder: Path, *, cxx: bool = False) -> Path:
@@ -48,17 +45,19 @@ def compile_shared(lib: Library, folder: Path, *, cxx: bool = False) -> Path:
     (folder / lib.source_name).write_text(lib.source, encoding="utf-8")
     out = folder / f"lib{lib.prefix}{'_cxx' if cxx else ''}.so"
     if cxx:
-        cc = shutil.which("g++") or shutil.which("c++")
-        if cc is None:
+        found = shutil.which("g++") or shutil.which("c++")
+        if found is None:
             raise CompilerMissingError("no C++ compiler (g++, c++) on PATH")
+        cc = [found]
         flags = ["-x", "c++", "-Wall", "-Wextra", "-Werror", "-std=c++11", "-O2"]
     else:
         cc, flags = compiler(), list(CFLAGS)
-    command = [cc, *flags, "-shared", "-fPIC", str(folder / lib.source_name), "-o", str(out), "-lm"]
+    command = [*cc, *flags, "-shared", "-fPIC", str(folder / lib.source_name), "-o", str(out),
+               "-lm"]  # fmt: skip
     done = subprocess.run(command, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         first = next((x for x in done.stderr.splitlines() if "error" in x), done.stderr.strip())
-        raise RuntimeError(f"{cc} failed on {lib.source_name}: {first}")
+        raise RuntimeError(f"{cc[-1]} failed on {lib.source_name}: {first}")
     return out
 
 

@@ -58,7 +58,7 @@ def seconds_per_tick(
         (folder / lib.source_name).write_text(lib.source, encoding="utf-8")
         (folder / "tick.c").write_text(harness(lib, inputs, calls), encoding="utf-8")
         exe = folder / "tick"
-        command = [compiler(), *CFLAGS, "-I", str(folder), str(folder / "tick.c"),
+        command = [*compiler(), *CFLAGS, "-I", str(folder), str(folder / "tick.c"),
                    str(folder / lib.source_name), "-lm", "-o", str(exe)]  # fmt: skip
         subprocess.run(command, check=True, capture_output=True)
         runs = [float(subprocess.run([str(exe)], check=True, capture_output=True,

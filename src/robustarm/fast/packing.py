@@ -77,7 +77,7 @@ def pack_model(model: Any) -> PackedModel | str:
     return PackedModel(type(model), np.ascontiguousarray(theta, dtype=float), fv, fs)
 
 
-def _laws() -> tuple[type, ...]:
+def laws_with_c() -> tuple[type, ...]:
     """The laws with a C emitter (exact types: a subclass may change the arithmetic)."""
     from robustarm.codegen.laws import EMITTERS
 
@@ -108,7 +108,7 @@ def prepare(plant: Plant, controller: Controller) -> Prepared | str:
     model = pack_model(plant.model)
     if isinstance(model, str):
         return f"the plant's model: {model}"
-    if type(controller) not in _laws():
+    if type(controller) not in laws_with_c():
         return f"no compiled form of the controller {type(controller).__name__}"
     packed = pack_model(getattr(controller, "model", None))
     if isinstance(packed, str):

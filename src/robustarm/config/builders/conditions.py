@@ -78,7 +78,7 @@ def build_plant(config: ExperimentConfig, model: Model, after_change: Model | No
 def _mujoco(config: ExperimentConfig, model: Model, change: Any) -> Any:
     """The MuJoCo engine of a tree plant, or ConfigError saying what MuJoCo can take."""
     from robustarm.models.tree.model import PinocchioModel
-    from robustarm.mujoco_plant import MujocoEngine
+    from robustarm.models.tree.mujoco_engine import MujocoEngine
 
     if not isinstance(model, PinocchioModel):
         raise ConfigError(

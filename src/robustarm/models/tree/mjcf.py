@@ -89,6 +89,10 @@ def tree_mjcf(
     for key, values in (("damping", damping), ("frictionloss", frictionloss),
                         ("armature", armature)):  # fmt: skip
         values = tuple(float(v) for v in values)
+        if not all(np.isfinite(v) and v >= 0 for v in values):
+            raise ConfigError(
+                f"plant.mujoco.{key} = {list(values)}: expected finite values >= 0, one per joint"
+            )
         if values and len(values) != n:
             raise ConfigError(
                 f"plant.mujoco.{key} has {len(values)} values: expected {n}, one per joint"
