@@ -60,6 +60,26 @@ def test_the_loop_compiles_the_exported_controller_byte_for_byte(cache: Path) ->
     assert f'#include "{loop.PREFIX}_controller.c"' in unit  # the file itself, not a copy
 
 
+def test_designs_that_differ_only_in_the_law_s_numbers_share_one_build(cache: Path) -> None:
+    """A tuning's trials: the second design loads the first's library and sets its own gains,
+    ε and ρ law at run time; each run still equals the reference loop's."""
+    import dataclasses
+
+    other = dataclasses.replace(DESIGN, Kp=np.diag([30.0, 90.0]), Kd=np.diag([9.0, 31.0]),
+                                epsilon=0.2, rho_law=AdaptiveRho(300.0, rho_max=50.0))  # fmt: skip
+    first = loop.compiled_loop(TwoLinkArm(), DESIGN)
+    second = loop.compiled_loop(TwoLinkArm(), other)
+    assert second.folder == first.folder and second.law != first.law
+    assert len(list((cache / "loops").iterdir())) == 1
+    for design in (other, DESIGN, other):  # set back and forth: the numbers are the design's
+        fast = simulate(Plant(TwoLinkArm()), design, seed_reference(), t_final=2.0,
+                        engine="compiled")  # fmt: skip
+        reference = simulate(Plant(TwoLinkArm()), design, seed_reference(), t_final=2.0,
+                             engine="reference")  # fmt: skip
+        np.testing.assert_allclose(fast.q, reference.q, rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(fast.signals["rho"], reference.signals["rho"], rtol=1e-12)
+
+
 def test_a_fresh_process_loads_the_built_loop_without_generating_it(cache: Path) -> None:
     loop.compiled_loop(TwoLinkArm(), DESIGN)
     script = textwrap.dedent("""

@@ -35,13 +35,28 @@ class Provenance:
 
 
 @dataclass(frozen=True)
+class Constant:
+    """One of the law's numbers as the source defines it: ``values`` row-major, ``array`` False
+    for a scalar."""
+
+    name: str
+    values: tuple[float, ...]
+    array: bool
+
+
+@dataclass(frozen=True)
 class Library:
-    """The generated files' names and texts."""
+    """The generated files' names and texts; ``constants`` the law's numbers in the order of the
+    source; ``shape`` the text the machine code depends on: both files without the provenance
+    comment, the constants without their values (designs that differ only in those numbers
+    compile to the same code)."""
 
     prefix: str
     header: str
     source: str
     log_names: tuple[str, ...] = ()  # what ``*_log`` writes, in order (``*_log_names``)
+    constants: tuple[Constant, ...] = ()
+    shape: str = ""
 
     @property
     def header_name(self) -> str:
@@ -57,14 +72,48 @@ def c_prefix(name: str) -> str:
     return identifier(name)
 
 
+# A constant as laws.common.constant writes it: its name, its size, its literal(s).
+_CONSTANT = re.compile(r"static const double (\w+)(\[\d+\])? = (.*);")
+_LITERALS = {"NAN": float("nan"), "INFINITY": float("inf"), "(-INFINITY)": float("-inf")}
+
+
 def _used(constants: tuple[str, ...], code: str) -> list[str]:
     """The constant definitions ``code`` reads (an unused const is a warning under -Wextra)."""
     kept = []
     for line in constants:
-        found = re.match(r"static const double (\w+)", line)
+        found = _CONSTANT.match(line)
         if found is None or re.search(rf"\b{found.group(1)}\b", code):
             kept.append(line)
     return kept
+
+
+def _constant(line: str) -> Constant | None:
+    """The constant a line defines (its literals read back exactly: c_number is repr), or None."""
+    found = _CONSTANT.match(line)
+    if found is None:
+        return None
+    literals = found.group(3).strip("{}").split(", ")
+    values = tuple(_LITERALS[v] if v in _LITERALS else float(v) for v in literals)
+    return Constant(found.group(1), values, found.group(2) is not None)
+
+
+def _constants_text(upper: str, lines: list[str], *, values: bool) -> str:
+    """The law's constants under ``<UPPER>_CONSTANT`` (``const`` unless defined before): the
+    compiled loop defines it empty and sets the numbers at run time, so one build serves every
+    design that differs only in them. ``values`` False: the initialisers left out (the shape)."""
+    out = [
+        f"#ifndef {upper}_CONSTANT  /* robustarm's compiled loop sets these at run time */",
+        f"#define {upper}_CONSTANT const",
+        "#endif",
+    ]
+    for line in lines:
+        found = _CONSTANT.match(line)
+        if found is None:
+            out.append(line)
+            continue
+        text = f"static {upper}_CONSTANT double {found.group(1)}{found.group(2) or ''}"
+        out.append(f"{text} = {found.group(3)};" if values else f"{text};")
+    return "\n".join(out)
 
 
 def _comment(lines: list[str]) -> str:
@@ -110,7 +159,7 @@ def library(prefix: str, law: LawCode, model: ModelCode, origin: Provenance) -> 
     )
     provenance = _comment(_provenance(prefix, law, model, origin))
     state = "\n".join(f"    {decl}" for decl in law.state)
-    header = f"""{provenance}
+    header_body = f"""
 #ifndef {upper}_CONTROLLER_H
 #define {upper}_CONTROLLER_H
 
@@ -150,6 +199,7 @@ unsigned long {prefix}_state_size(void);
 
 #endif /* {upper}_CONTROLLER_H */
 """
+    header = provenance + header_body
     log_lines = []
     for signal in law.signals:
         # an array field of one entry (a one-joint arm's z[1]) is still written as an array
@@ -161,10 +211,13 @@ unsigned long {prefix}_state_size(void);
                 f"    for (i = 0; i < {signal.size}; ++i) out[k++] = s->{signal.name}[i];"
             )
     helpers = "\n\n".join(HELPERS[h] for h in law.helpers)
-    constants = "\n".join(_used(law.constants, "\n".join(law.init + law.step)))
+    used = _used(law.constants, "\n".join(law.init + law.step))
     init = "\n".join(law.init)
     step = "\n".join(law.step)
-    source = f"""{provenance}
+    model_text = model.source(init + step)
+
+    def source_text(provenance: str, constants: str) -> str:
+        return f"""{provenance}
 #include "{prefix}_controller.h"
 
 #include <math.h>
@@ -177,7 +230,7 @@ unsigned long {prefix}_state_size(void);
 {constants}
 
 /* -- the controller's model --------------------------------------------------------------- */
-{model.source(init + step)}
+{model_text}
 
 /* -- arithmetic ---------------------------------------------------------------------------- */
 {helpers}
@@ -219,4 +272,9 @@ unsigned long {prefix}_state_size(void)
     return (unsigned long)sizeof({prefix}_state);
 }}
 """
-    return Library(prefix, header, source, tuple(names.split(",")) if names else ())
+
+    source = source_text(provenance, _constants_text(upper, used, values=True))
+    shape = header_body + source_text("", _constants_text(upper, used, values=False))
+    constants = tuple(c for c in map(_constant, used) if c is not None)
+    log_names = tuple(names.split(",")) if names else ()
+    return Library(prefix, header, source, log_names, constants, shape)

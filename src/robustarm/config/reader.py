@@ -8,6 +8,7 @@ import functools
 import math
 import types
 import typing
+from collections.abc import Hashable
 from typing import Any, Literal, Union
 
 from robustarm.config.errors import ConfigError, shown
@@ -160,8 +161,35 @@ def _tagged(options: list[Any], value: Any, path: str) -> Any:
     return parse_section(tags[value["type"]], value, path)
 
 
+def _frozen(value: Any) -> Hashable:
+    """A TOML value as a key: every type kept (true, 1 and 1.0 are three different values)."""
+    if isinstance(value, dict):
+        return ("table", tuple((k, _frozen(v)) for k, v in value.items()))
+    if isinstance(value, list):
+        return ("list", tuple(_frozen(v) for v in value))
+    return (type(value).__name__, value)
+
+
+# Parsed tables by content. A campaign or a tuning parses thousands of experiments that differ
+# in a few numbers; their other tables ([controller], [trajectory], ...) are read once. The
+# configs are frozen, so one parsed table serves them all; only what parsed without error is kept.
+_PARSED: dict[tuple[type, Hashable], Any] = {}
+_PARSED_MAX = 4096
+
+
 def parse_section(cls: type, table: Any, path: str = "") -> Any:
     """Read a TOML table into the dataclass ``cls``; unknown or missing keys are errors."""
+    if not isinstance(table, dict) or not path or "." in path:  # an experiment's own tables
+        return _parse_section(cls, table, path)
+    key = (cls, _frozen(table))
+    if key not in _PARSED:
+        if len(_PARSED) >= _PARSED_MAX:
+            _PARSED.clear()
+        _PARSED[key] = _parse_section(cls, table, path)
+    return _PARSED[key]
+
+
+def _parse_section(cls: type, table: Any, path: str) -> Any:
     where = path or "the file"
     if not isinstance(table, dict):
         raise ConfigError(f"{where} = {shown(table)}: expected a table")

@@ -2,8 +2,9 @@
 
 The plant's packed entries that differ between the runs (and from the plant's own) are read
 per run by one compiled loop (:mod:`robustarm.fast.loop`); the others are folded into it. Runs
-whose *controller's* model differs are grouped, one loop per distinct model: a controller's
-numbers are constants of its C, as in the library ``export`` writes."""
+whose *controller's* model differs are grouped, one loop per distinct model: the model's numbers
+are constants of its C, as in the library ``export`` writes (the law's own numbers are set at
+run time, so designs that differ only in them share one build)."""
 
 from __future__ import annotations
 

@@ -76,10 +76,8 @@ class CompiledController:
 
         n = int(controller.model.n)
         name = loop.description("the controller's library alone", controller)
-        path = None
-        if name is not None and loop.index_path(name).is_file():
-            built = Path(loop.index_path(name).read_text(encoding="utf-8").strip())
-            path = built / toolchain.LIBRARY if (built / toolchain.LIBRARY).is_file() else None
+        found = loop.recorded(name) if name is not None else None
+        path = None if found is None else found[0] / toolchain.LIBRARY
         if path is None:  # generate (sympy, the tape) and build it
             lib = controller_library(controller, PREFIX, Provenance(**PROVENANCE))
             files = {lib.header_name: lib.header, lib.source_name: lib.source}

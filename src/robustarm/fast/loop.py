@@ -17,6 +17,7 @@ import dataclasses
 import hashlib
 import inspect
 import os
+import threading
 from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -44,7 +45,9 @@ PROVENANCE: dict[str, Any] = {
 @dataclass(frozen=True)
 class CompiledLoop:
     """A built loop: ``run`` fills a batch's arrays; ``log_size`` doubles per logged sample of
-    the law; ``varying`` the plant's packed entries read per run; ``folder`` its sources."""
+    the law; ``varying`` the plant's packed entries read per run; ``folder`` its sources (the
+    controller file as generated for the first design built there: another design of the same
+    shape differs from it only in the constants' values, which ``law`` holds)."""
 
     library: ctypes.CDLL
     n: int
@@ -53,6 +56,7 @@ class CompiledLoop:
     folder: Path
     controller_source: str
     conditions: Conditions = field(default_factory=Conditions)
+    law: tuple[float, ...] = ()  # this design's numbers, set before each batch (loop_c.SET_LAW)
 
     @property
     def signal_rows(self) -> int:
@@ -98,12 +102,18 @@ class CompiledLoop:
             )  # fmt: skip
 
         threads = max(1, min(int(threads), B))
-        if threads == 1:
-            call(0, B)
-        else:
-            edges = np.linspace(0, B, threads + 1).astype(int)
-            with ThreadPoolExecutor(threads) as pool:
-                list(pool.map(call, edges[:-1], edges[1:]))
+        law = np.ascontiguousarray(self.law, dtype=float) if self.law else np.zeros(1)
+        # The law's numbers are the library's globals: one design at a time per library.
+        with _LOCKS.setdefault(self.folder, threading.Lock()):
+            setter = getattr(self.library, loop_c.SET_LAW)
+            setter.restype = None
+            setter(pointer(law.ctypes.data))
+            if threads == 1:
+                call(0, B)
+            else:
+                edges = np.linspace(0, B, threads + 1).astype(int)
+                with ThreadPoolExecutor(threads) as pool:
+                    list(pool.map(call, edges[:-1], edges[1:]))
         return outcome, rho_final
 
 
@@ -189,6 +199,7 @@ def description(*parts: Any) -> str | None:
 # -- building ---------------------------------------------------------------------------------
 
 _LOADED: dict[str, CompiledLoop] = {}
+_LOCKS: dict[Path, threading.Lock] = {}
 
 
 def index_path(name: str) -> Path:
@@ -196,12 +207,25 @@ def index_path(name: str) -> Path:
     return toolchain.cache_root() / "index" / name
 
 
-def _load(folder: Path, n: int, varying: tuple[int, ...], conditions: Conditions) -> CompiledLoop:
+def recorded(name: str) -> tuple[Path, tuple[float, ...]] | None:
+    """The built folder a description names and the law's numbers for it, or None."""
+    path = index_path(name)
+    if not path.is_file():
+        return None
+    folder, _, numbers = path.read_text(encoding="utf-8").partition("\n")
+    built = Path(folder.strip())
+    if not (built / toolchain.LIBRARY).is_file():
+        return None
+    return built, tuple(float.fromhex(v) for v in numbers.split())
+
+
+def _load(folder: Path, n: int, varying: tuple[int, ...], conditions: Conditions,
+          law: tuple[float, ...]) -> CompiledLoop:  # fmt: skip
     meta = (folder / "loop.meta").read_text(encoding="utf-8").split()
     log_size = int(meta[0])
     source = (folder / f"{PREFIX}_controller.c").read_text(encoding="utf-8")
     library = toolchain.load(folder / toolchain.LIBRARY)
-    return CompiledLoop(library, n, log_size, varying, folder, source, conditions)
+    return CompiledLoop(library, n, log_size, varying, folder, source, conditions, law)
 
 
 def compiled_loop(
@@ -220,14 +244,11 @@ def compiled_loop(
     name = description(plant_model, controller, varying, conditions, after)
     if name is not None and name in _LOADED:
         return _LOADED[name]
-    if name is not None:
-        with_index = index_path(name)
-        if with_index.is_file():
-            folder = Path(with_index.read_text(encoding="utf-8").strip())
-            if (folder / toolchain.LIBRARY).is_file():
-                loop = _load(folder, plant_model.n, varying, conditions)
-                _LOADED[name] = loop
-                return loop
+    found = recorded(name) if name is not None else None
+    if name is not None and found is not None:
+        loop = _load(found[0], plant_model.n, varying, conditions, found[1])
+        _LOADED[name] = loop
+        return loop
     # The generator imports sympy (0.3 s): only where a loop is generated, never to load one.
     from robustarm.codegen.controller import controller_library
     from robustarm.codegen.plant_c import plant_code
@@ -247,28 +268,32 @@ def compiled_loop(
         extra_log=extra_log(conditions, n, f"{PREFIX.upper()}_LOG_SIZE"),
         signals=log_size + n * len(conditions.signals(n)), after=after_text,
     )  # fmt: skip
-    files = {
-        lib.header_name: lib.header,
-        lib.source_name: lib.source,
-        "loop.c": unit,
-        "loop.meta": f"{log_size}\n",
-    }
-    path = toolchain.build(files, "loop.c")
+    meta = f"{log_size}\n"
+    files = {lib.header_name: lib.header, lib.source_name: lib.source, "loop.c": unit,
+             "loop.meta": meta}  # fmt: skip
+    # Named by the law's shape: a design that differs only in the constants' values loads this
+    # build and sets its numbers (no compiler run per tuning trial).
+    path = toolchain.build(files, "loop.c", key={"controller": lib.shape, "loop.c": unit,
+                                                 "loop.meta": meta})  # fmt: skip
+    law = tuple(v for c in lib.constants for v in c.values)
+    source = (path.parent / lib.source_name).read_text(encoding="utf-8")
     loop = CompiledLoop(toolchain.load(path), plant_model.n, log_size, varying, path.parent,
-                        lib.source, conditions)  # fmt: skip
+                        source, conditions, law)  # fmt: skip
     if name is not None:
-        record(name, path.parent)
+        record(name, path.parent, law)
         _LOADED[name] = loop
     return loop
 
 
-def record(name: str, folder: Path) -> None:
-    """Remember which built loop a description names (atomically: readers see all or none)."""
+def record(name: str, folder: Path, law: tuple[float, ...] = ()) -> None:
+    """Remember which built loop a description names and the law's numbers for it (atomically:
+    readers see all or none)."""
     index = index_path(name)
     index.parent.mkdir(parents=True, exist_ok=True)
     temporary = index.with_name(f".{index.name}.{os.getpid()}")
-    temporary.write_text(str(folder), encoding="utf-8")
+    numbers = " ".join(float(v).hex() for v in law)
+    temporary.write_text(f"{folder}\n{numbers}\n", encoding="utf-8")
     os.replace(temporary, index)
 
 
-__all__ = ["CompiledLoop", "compiled_loop", "description"]
+__all__ = ["CompiledLoop", "compiled_loop", "description", "record", "recorded"]

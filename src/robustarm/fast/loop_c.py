@@ -43,6 +43,7 @@ if TYPE_CHECKING:  # the generator imports sympy: not for loading a built loop
     from robustarm.codegen.source import Library
 
 ENTRY = "robustarm_runs"
+SET_LAW = "robustarm_set_law"  # the law's numbers in (Library.constants' order, flattened)
 
 LOOP = """
 /* == the closed loop (robustarm.fast.loop_c) ============================================== */
@@ -362,6 +363,23 @@ PLANT_ACCELERATION = """static void plant_acceleration(const void *plant, const 
 """
 
 
+def _set_law(lib: Library) -> str:
+    """The function that sets the law's numbers of a built loop: one build runs every design
+    whose controller differs only in them (a tuning's trials, a campaign's designs)."""
+    lines = []
+    for constant in lib.constants:
+        if constant.array:
+            size = len(constant.values)
+            lines.append(f"    for (i = 0; i < {size}; ++i) {constant.name}[i] = p[k++];")
+        else:
+            lines.append(f"    {constant.name} = p[k++];")
+    body = "\n".join(lines)
+    return (
+        f"void {SET_LAW}(const double *p)\n{{\n    long k = 0;\n    int i = 0;\n{body}\n"
+        "    (void)i;\n    (void)k;\n    (void)p;\n}"
+    )
+
+
 def loop_source(
     lib: Library,
     plant: str,
@@ -408,7 +426,9 @@ def loop_source(
         text = text.replace(f"@{key}@", str(value))
     head = (
         "/* robustarm's compiled closed loop: generated, do not edit. */\n"
-        f'#include "{lib.source_name}"\n\n'
+        f"#define {lib.prefix.upper()}_CONSTANT  /* empty: the law's numbers are set by "
+        f"{SET_LAW} */\n"
+        f'#include "{lib.source_name}"\n\n{_set_law(lib)}\n\n'
         "/* == the plant (robustarm.codegen.plant_c) ========================================= */\n"
     )
     count = log_size if signals is None else str(signals)
@@ -419,4 +439,4 @@ def loop_source(
     return head + plant + "\n" + middle + text
 
 
-__all__ = ["ENTRY", "loop_source"]
+__all__ = ["ENTRY", "SET_LAW", "loop_source"]

@@ -2,12 +2,12 @@
 
 The compiler is the machine's (``$CC``, then ``cc``, ``gcc``, ``clang`` on PATH), else the one
 the ``ziglang`` package ships (``python -m ziglang cc``). A loop's key is the SHA-256 of its
-source files, the compiler's identity and the flags, so an edit to a law, a model or the loop
-builds a new library and an unchanged one is loaded as built. A build is made in a private
-folder and renamed into place: two processes building one loop at once both finish, and the
-second finds the first's (or keeps its own; either is the same code). No compiler at all is a
-:class:`CompilerMissingError`, whose message says what to install; the engine then runs the
-reference loop.
+source files (or of the texts its code depends on), the compiler's identity and the flags, so
+an edit to a law, a model or the loop builds a new library and an unchanged one is loaded as
+built. A build is made in a private folder and renamed into place: two processes building one
+loop at once both finish, and the second finds the first's (or keeps its own; either is the
+same code). No compiler at all is a :class:`CompilerMissingError`, whose message says what to
+install; the engine then runs the reference loop.
 
 The cache is ``$ROBUSTARM_CACHE`` or ``$XDG_CACHE_HOME/robustarm`` (``~/.cache/robustarm``);
 each loop is a folder ``loops/<key>/`` with its sources beside the library, for reading.
@@ -91,11 +91,12 @@ def loop_key(files: dict[str, str], command: tuple[str, ...]) -> str:
     return digest.hexdigest()[:32]
 
 
-def build(files: dict[str, str], main: str) -> Path:
+def build(files: dict[str, str], main: str, key: dict[str, str] | None = None) -> Path:
     """The built library of these source files (name → text; ``main`` the unit compiled),
-    from the cache or compiled now."""
+    from the cache or compiled now. ``key``: the texts that name the build where the files
+    differ in what the machine code does not depend on (default: the files)."""
     command = compiler()
-    folder = cache_root() / "loops" / loop_key(files, command)
+    folder = cache_root() / "loops" / loop_key(files if key is None else key, command)
     library = folder / LIBRARY
     if library.is_file():
         return library

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -53,10 +54,26 @@ def build_trajectory(config: TrajectoryConfig) -> Trajectory:
     raise AssertionError(config)
 
 
+# Built controllers by their table and model, where both are values (a closed form's numbers):
+# a campaign's or a tuning's plants share the controller's model, and building the law (P's
+# Lyapunov solution, the gains' checks) was half of each run's set-up. Controllers are frozen.
+_BUILT: dict[Any, Controller] = {}
+_BUILT_MAX = 256
+
+
 def build_controller(config: ExperimentConfig, model: Model) -> Controller:
     """The ``[controller]`` table's law on the controller's model, through the registry
     (:mod:`robustarm.config.controllers`); ValueError naming the known types for another."""
-    return build_controller_from(config.controller, model)
+    key = (config.controller, model)
+    try:
+        hash(key)
+    except TypeError:  # a model holding objects (a Pinocchio tree): built every time
+        return build_controller_from(config.controller, model)
+    if key not in _BUILT:
+        if len(_BUILT) >= _BUILT_MAX:
+            _BUILT.clear()
+        _BUILT[key] = build_controller_from(config.controller, model)
+    return _BUILT[key]
 
 
 def build(config: ExperimentConfig) -> Experiment:

@@ -223,10 +223,26 @@ def build_models(config: ExperimentConfig) -> tuple[Model, Model]:
     return plant, model
 
 
+_INERTIA_CHECKED: set[Any] = set()  # models (as values) that passed: a campaign's repeats
+
+
 def _check_inertia(model: Model, path: str) -> None:
     """ConfigError unless B(q) is positive definite at three fixed configurations: a closed
     form whose link has no mass and no inertia (every parameter non-negative, yet no body)
     cannot be simulated, whatever family it comes from."""
+    try:
+        if model in _INERTIA_CHECKED:
+            return
+    except TypeError:  # a model holding objects (a Pinocchio tree): checked every time
+        _inertia(model, path)
+        return
+    _inertia(model, path)
+    if len(_INERTIA_CHECKED) > 4096:
+        _INERTIA_CHECKED.clear()
+    _INERTIA_CHECKED.add(model)
+
+
+def _inertia(model: Model, path: str) -> None:
     for step in (0.0, 0.3, 0.7):
         q = np.full(model.n, step)
         eigenvalues = np.linalg.eigvalsh(np.asarray(model.mass_matrix(q), dtype=float))
