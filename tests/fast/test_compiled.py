@@ -263,3 +263,26 @@ def test_primitive_loops_equal_their_numpy_bodies(name: str, rng) -> None:
     numpy_f(*args, out1)
     loop(*args, out2)
     np.testing.assert_allclose(out1, out2, rtol=1e-14)
+
+
+def test_sampled_references_are_shared_read_only_and_exact() -> None:
+    """A trajectory's samples on one grid are computed once, shared read-only; another
+    trajectory (one number apart, even -0.0 against 0.0) or grid gets its own."""
+    from robustarm import Sinusoid
+    from robustarm.fast.engine import sample_references
+
+    trajectory = seed_reference()
+    refs = sample_references(trajectory, 2000, 1e-3, 2)
+    own = trajectory(np.arange(2001) * 1e-3)
+    np.testing.assert_array_equal(refs, np.stack([own.q, own.dq, own.ddq]))
+    assert not refs.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        refs[0, 0, 0] = 1.0
+    assert sample_references(seed_reference(), 2000, 1e-3, 2) is refs  # equal value: shared
+    assert sample_references(trajectory, 2000, 2e-3, 2) is not refs
+    zero, minus = (Sinusoid((v, 1.0), (0.1, 0.2), (1.0, 2.0)) for v in (0.0, -0.0))
+    a, b = sample_references(zero, 10, 1e-3, 2), sample_references(minus, 10, 1e-3, 2)
+    assert a is not b
+    r = simulate(Plant(TwoLinkArm()), ComputedTorque(TwoLinkArm(), [49, 68], [15, 28]),
+                 trajectory, t_final=2.0, engine="compiled")  # fmt: skip
+    np.testing.assert_array_equal(r.q_ref, own.q)

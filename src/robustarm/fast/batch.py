@@ -203,7 +203,7 @@ def simulate_batch(
 
     q, dq = initial("q0", q0), initial("dq0", dq0)
     t_all = np.arange(steps + 1) * dt_control
-    ref, refs = sample_references(trajectory, t_all, n)
+    refs = sample_references(trajectory, steps, dt_control, n)
     x = np.ascontiguousarray(np.concatenate([q, dq], axis=1))
     rows = steps // log_every + 1 if keep_series else 0
     draws = sum(Conditions.of(plant, sensors, delay_samples).noise_columns)
@@ -264,9 +264,9 @@ def simulate_batch(
         q=series[:, 0] if keep_series else None,
         dq=series[:, 1] if keep_series else None,
         tau=series[:, 2] if keep_series else None,
-        q_ref=np.ascontiguousarray(ref.q[logged], dtype=float),
-        dq_ref=np.ascontiguousarray(ref.dq[logged], dtype=float),
-        ddq_ref=np.ascontiguousarray(ref.ddq[logged], dtype=float),
+        q_ref=refs[0, logged],  # read-only views of the shared samples
+        dq_ref=refs[1, logged],
+        ddq_ref=refs[2, logged],
         signals=unpack_signals(layout, signals, rows, (B,)),
         metrics=metrics,
         diverged=~complete,

@@ -6,6 +6,7 @@ Which plants and controllers it takes: :mod:`robustarm.fast.packing`; the loop i
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -20,15 +21,36 @@ from robustarm.result import Result
 from robustarm.trajectories import Trajectory
 from robustarm.types import Array
 
+# Sampled references by (trajectory, grid): a frozen trajectory is a value, so its samples on one
+# grid serve every run that follows (a campaign's, a tuning's, a notebook's repeated runs; for
+# the seed's arm sampling is ~2 ms of a ~7 ms 10 s run). Keyed by the trajectory's repr (exact
+# floats, -0.0 apart from 0.0); kept read-only and at most REFERENCES_BYTES in all.
+_REFERENCES: dict[tuple[Any, ...], Array] = {}
+REFERENCES_BYTES = 32 << 20
 
-def sample_references(trajectory: Trajectory, t: Array, n: int) -> tuple[Any, Array]:
+
+def sample_references(trajectory: Trajectory, steps: int, dt: float, n: int) -> Array:
+    """(3, steps + 1, n) read-only: q_d, q̇_d, q̈_d at t_k = k·dt (k = 0 … steps)."""
+    params = getattr(type(trajectory), "__dataclass_params__", None)  # a frozen dataclass
+    frozen = dataclasses.is_dataclass(trajectory) and bool(getattr(params, "frozen", False))
+    key = (type(trajectory), repr(trajectory), int(steps), float(dt), int(n)) if frozen else None
+    if key is not None and key in _REFERENCES:
+        return _REFERENCES[key]
+    t = np.arange(steps + 1) * dt
     ref = trajectory(t)
     refs = np.ascontiguousarray(np.stack([ref.q, ref.dq, ref.ddq]), dtype=float)
     if refs.shape != (3, t.size, n):
         raise ValueError(
             f"the trajectory gives {refs.shape[1:]} references: expected {(t.size, n)}"
         )
-    return ref, refs
+    refs.setflags(write=False)
+    if key is not None and refs.nbytes <= REFERENCES_BYTES:
+        while _REFERENCES and sum(a.nbytes for a in _REFERENCES.values()) + refs.nbytes > (
+            REFERENCES_BYTES
+        ):
+            _REFERENCES.pop(next(iter(_REFERENCES)))  # the oldest first
+        _REFERENCES[key] = refs
+    return refs
 
 
 def logged_layout(controller: Controller, n: int) -> tuple[tuple[str, tuple[int, ...]], ...]:
@@ -47,14 +69,14 @@ def unpack_signals(
     layout: tuple[tuple[str, tuple[int, ...]], ...], signals: Array, stop: int,
     lead: tuple[int, ...] = (),
 ) -> dict[str, Array]:  # fmt: skip
-    """(..., S, rows) → name → (..., rows[:stop], *shape)."""
+    """(..., S, rows) → name → (..., rows[:stop], *shape): views of ``signals`` where the
+    layout allows (a scalar signal is a row of it; a vector one a transposed block)."""
     out: dict[str, Array] = {}
     start = 0
     for name, shape in layout:
         size = int(np.prod(shape))
         block = signals[..., start : start + size, :stop]  # (..., size, T)
-        block = np.moveaxis(block, -2, -1).reshape((*lead, block.shape[-1], *shape))
-        out[name] = np.ascontiguousarray(block)
+        out[name] = np.moveaxis(block, -2, -1).reshape((*lead, block.shape[-1], *shape))
         start += size
     return out
 
@@ -92,7 +114,7 @@ def simulate_compiled(
     loop = compiled_loop(plant.model, controller, (), conditions, after)
     layout = logged_layout(controller, n) + conditions.signals(n)
     t = np.arange(steps + 1) * dt_control
-    ref, refs = sample_references(trajectory, t, n)
+    refs = sample_references(trajectory, steps, dt_control, n)
     x = np.concatenate([q, dq])[None, :].astype(float)
     T = steps + 1
     series = np.empty((1, 3, T, n))
@@ -114,9 +136,9 @@ def simulate_compiled(
         t=t[:stop],
         q=series[0, 0, :stop],
         dq=series[0, 1, :stop],
-        q_ref=np.ascontiguousarray(ref.q[:stop], dtype=float),
-        dq_ref=np.ascontiguousarray(ref.dq[:stop], dtype=float),
-        ddq_ref=np.ascontiguousarray(ref.ddq[:stop], dtype=float),
+        q_ref=refs[0, :stop],  # read-only views of the shared samples
+        dq_ref=refs[1, :stop],
+        ddq_ref=refs[2, :stop],
         tau=series[0, 2, :stop],
         signals=unpack_signals(layout, signals[0], stop),
         joint_units=tuple(getattr(plant.model, "joint_units", ())),
