@@ -59,8 +59,8 @@ def bench_batch(quick: bool) -> list[Row]:
                 baseline="hand-written numba prange",
                 ratio=rate / rate_hand,
                 ratio_means="rate / hand rate",
-                goal="≥ 0.8× the hand rate",  # #13's target (≥ 10 M steps/s before it)
-                met=rate / rate_hand >= 0.8,
+                goal="≥ 1.0× the hand rate",  # #25's target (#13's ≥ 0.8× before it)
+                met=rate / rate_hand >= 1.0,
                 samples=ts,
             )
         )

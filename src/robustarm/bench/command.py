@@ -64,9 +64,9 @@ def bench_command(quick: bool) -> list[Row]:
         edited = _run_command(root, out)
     return [
         Row("5 command", f"{case}, first run, empty compile cache", cold, "", "s",
-            goal="< 15 s", met=cold < 15),
+            goal="< 4 s", met=cold < 4),  # #25's targets (15, 20 and 2 s before it)
         Row("5 command", f"{case}, after editing codegen/laws/robust.py (the law's C)", edited,
-            "", "s", goal="< 20 s", met=edited < 20),
+            "", "s", goal="< 4 s", met=edited < 4),
         _warm_row(case, warm),
     ]  # fmt: skip
 
@@ -74,4 +74,4 @@ def bench_command(quick: bool) -> list[Row]:
 def _warm_row(case: str, warm: list[float]) -> Row:
     median = float(np.median(warm))
     return Row("5 command", f"{case}, warm (cached)", median, _spread(warm, 1.0), "s",
-               goal="< 2 s", met=median < 2, samples=warm)  # fmt: skip
+               goal="< 1.5 s", met=median < 1.5, samples=warm)  # fmt: skip

@@ -58,7 +58,7 @@ def bench_panda(quick: bool) -> list[Row]:
             calls * 1e3,
             "",
             "ms",
-            goal="compiled tree ≤ 1.5× this: see 4 Panda tree",
+            goal="compiled tree ≤ 0.3× this: see 4 Panda tree",
         ),
     ]
 

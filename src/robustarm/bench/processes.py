@@ -72,8 +72,8 @@ def bench_startup(quick: bool) -> list[Row]:
             float(np.median([w[1] for w in warm])) * 1e3,
             _spread([w[1] for w in warm]),
             "ms",
-            goal="< 500 ms",
-            met=float(np.median([w[1] for w in warm])) < 0.5,
+            goal="< 300 ms",  # #25's target (500 ms before it)
+            met=float(np.median([w[1] for w in warm])) < 0.3,
         ),
         Row(
             "5 start-up",

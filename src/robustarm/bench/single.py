@@ -67,8 +67,8 @@ def bench_two_link(quick: bool) -> list[Row]:
                 baseline="hand-written numba loop",
                 ratio=api / hand_m,
                 ratio_means="simulate / hand",
-                goal="≤ 1.5" if robust else "",  # #13's target (≤ 2 before it)
-                met=(api / hand_m <= 1.5) if robust else None,
+                goal="≤ 1.0" if robust else "",  # #25's target (#13's ≤ 1.5 before it)
+                met=(api / hand_m <= 1.0) if robust else None,
             ),
             _row(target, f"hand-written numba loop, {law}", ts_hand),
             _row(

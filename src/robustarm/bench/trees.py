@@ -123,8 +123,8 @@ def bench_trees(quick: bool) -> list[Any]:
                 baseline="summed Pinocchio call cost of the same run",
                 ratio=fast / pin_m,
                 ratio_means="compiled / calls",
-                goal="≤ 1.5",
-                met=fast / pin_m <= 1.5,
+                goal="≤ 0.3",  # #25's target (≤ 1.5 before it)
+                met=fast / pin_m <= 0.3,
             ),
             _row(target, f"summed Pinocchio call cost, {what}, tight Python loop", ts_calls),
             _row(
