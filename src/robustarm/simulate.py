@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.packing import ENGINES, Engine, prepare
+from robustarm.fast.packing import ENGINES, Engine, mujoco_support, prepare
 from robustarm.hardware.sensors import Sensors
 from robustarm.integrators import rk4_step_timed
 from robustarm.options import (
@@ -191,7 +191,12 @@ def run_simulation(
     q, dq = options.initial_state(n)
     packed: Any = "the reference engine was asked for"
     if engine != "reference":
-        packed = prepare(plant, controller)
+        # A MuJoCo plant runs compiled too where the law has C: the loop calls MuJoCo's mj_step.
+        packed = (
+            prepare(plant, controller)
+            if plant.engine is None
+            else (mujoco_support(plant, controller))
+        )
     if engine == "compiled" and isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this: {packed}")
     if isinstance(packed, str) and engine == "auto":

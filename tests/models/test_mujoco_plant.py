@@ -114,6 +114,50 @@ def test_a_mujoco_plant_is_controlled_by_the_exported_c_law() -> None:
     assert sorted(c_law.signals) == sorted(python_law.signals)
 
 
+CONDITIONS = (  # noisy, quantized encoders, the velocity differenced, a delay, limits, a push
+    "sensors.noise_q=[1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4]",
+    "sensors.resolution=[1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5]",
+    "sensors.velocity=difference",
+    "simulation.delay_samples=1",
+    "actuators.torque_limit=[80, 80, 80, 80, 12, 12, 12]",
+    "actuators.rate_limit=[4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4]",
+    "disturbance.amplitude=[2, 2, 1, 1, 0.5, 0.5, 0.5]",
+    "disturbance.omega=[3, 3, 3, 3, 3, 3, 3]",
+    "simulation.substeps=2",
+)
+
+
+@pytest.mark.parametrize("sets", [(), CONDITIONS], ids=["ideal", "real-arm conditions"])
+def test_the_compiled_loop_steps_mujoco_as_the_python_loop_does(sets: tuple[str, ...]) -> None:
+    """The compiled loop calls mj_step itself (the law's exported C, MuJoCo's struct in C):
+    bit for bit the reference loop driving MuJoCo with that same C law, conditions included."""
+    import importlib
+
+    from robustarm.fast.controller_lib import CompiledController
+    from robustarm.fast.packing import mujoco_support
+
+    simulate_module = importlib.import_module("robustarm.simulate")
+    _, e = _pair("panda_robust", "simulation.t_final=1", "controller.vdot_source=difference",
+                 *sets)  # fmt: skip
+    assert mujoco_support(e.plant, e.controller) is None
+    compiled = run_simulation(e.plant, e.controller, e.trajectory, e.options, engine="compiled")
+    q, dq = e.options.initial_state(7)
+    driven = simulate_module._simulate_reference(
+        e.plant, CompiledController(e.controller), e.trajectory, e.options, q=q, dq=dq,
+        sensors=e.options.active_sensors(7), progress=None,
+    )  # fmt: skip
+    assert not compiled.diverged and compiled.t[-1] == pytest.approx(1.0)
+    np.testing.assert_array_equal(compiled.q, driven.q)
+    np.testing.assert_array_equal(compiled.tau, driven.tau)
+    assert sorted(compiled.signals) == sorted(driven.signals)
+    if sets:  # the conditions are on, and the limits bite
+        on = {"q_measured", "tau_command", "saturated", "tau_disturbance"}
+        assert on <= set(compiled.signals)
+        assert compiled.signals["saturated"].any()
+    for name, values in compiled.signals.items():
+        np.testing.assert_array_equal(values, driven.signals[name], err_msg=name)
+
+
 def test_hostile_link_names_stay_names_in_the_mjcf(tmp_path: Path) -> None:
     """A URDF's names reach the MJCF as quoted XML attributes: quotes, angle brackets, a comment
     terminator and a line break cannot end the attribute or add an element."""

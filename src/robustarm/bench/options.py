@@ -17,7 +17,7 @@ def add_bench_arguments(parser: argparse.ArgumentParser) -> None:
         nargs="+",
         metavar="CASE",
         help="run these cases only (two_link, batch, scara, panda, trees, startup, command, "
-        "memory, controllers, peers)",
+        "memory, controllers, peers, mujoco)",
     )
     parser.add_argument(
         "--out",

@@ -28,6 +28,7 @@ import numpy as np
 from robustarm.bench.batch import bench_batch
 from robustarm.bench.command import bench_command
 from robustarm.bench.common import Row
+from robustarm.bench.mujoco_plant import bench_mujoco
 from robustarm.bench.options import add_bench_arguments
 from robustarm.bench.peers import bench_peers
 from robustarm.bench.per_tick import bench_controllers
@@ -47,6 +48,7 @@ BENCHES: dict[str, Callable[[bool], list[Row]]] = {
     "memory": bench_memory,
     "controllers": bench_controllers,
     "peers": bench_peers,
+    "mujoco": bench_mujoco,
 }
 
 

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.packing import Prepared, prepare
+from robustarm.fast.packing import Prepared, mujoco_support, prepare
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE
 from robustarm.options import OK, divergence_message
 from robustarm.plant import Plant
@@ -97,13 +97,17 @@ def simulate_compiled(
     options : a :class:`robustarm.simulate.SimulationOptions` (this layer sits below it);
     q, dq : the initial state. ``progress`` is called after the run (which takes milliseconds)
     with the same arguments the reference loop would have passed along the way. ``packed``:
-    :func:`prepare`'s answer.
+    :func:`prepare`'s answer. A MuJoCo plant (``plant.engine``) is stepped by MuJoCo's
+    ``mj_step`` from the C (:func:`~robustarm.fast.packing.mujoco_support` says when).
     """
     from robustarm.fast.conditions import Conditions, noise_table
     from robustarm.fast.loop import compiled_loop
 
     steps, dt_control, bound = options.steps, options.dt_control, options.divergence_bound
-    if packed is None:
+    mujoco = plant.engine is not None
+    if mujoco:
+        packed = mujoco_support(plant, controller)
+    elif packed is None:
         packed = prepare(plant, controller)
     if isinstance(packed, str):
         raise ValueError(f"engine='compiled' cannot run this plant and controller: {packed}")
@@ -111,7 +115,11 @@ def simulate_compiled(
     sensors = options.active_sensors(n)
     conditions = Conditions.of(plant, sensors, options.delay_samples)
     after = None if plant.payload_change is None else plant.payload_change.model
-    loop = compiled_loop(plant.model, controller, (), conditions, after)
+    loop = compiled_loop(plant.model, controller, (), conditions, after, mujoco=mujoco)
+    run = None
+    if mujoco:  # this run's MjData, stepped at T_s / substeps (MujocoEngine.advance)
+        plant.engine.model.opt.timestep = dt_control / options.substeps
+        run = ([plant.engine.model], [plant.engine.new_run()])
     layout = logged_layout(controller, n) + conditions.signals(n)
     t = np.arange(steps + 1) * dt_control
     refs = sample_references(trajectory, steps, dt_control, n)
@@ -124,7 +132,7 @@ def simulate_compiled(
     outcome, _rho = loop.run(
         np.zeros((1, 0)), x, refs, dt=float(dt_control), substeps=int(options.substeps),
         bound=float(bound), log_every=1, rows=T, late_start=0.0, tolerance=SETTLING_TOLERANCE,
-        series=series, signals=signals, acc=acc, noise=noise,
+        series=series, signals=signals, acc=acc, noise=noise, mujoco=run,
     )  # fmt: skip
     status, k = divmod(int(outcome[0]), steps + 1)
     stop = k + 1

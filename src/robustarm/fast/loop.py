@@ -65,13 +65,14 @@ class CompiledLoop:
 
     def run(self, P: Array, x: Array, refs: Array, *, dt: float, substeps: int, bound: float,
             log_every: int, rows: int, late_start: float, tolerance: float, series: Array,
-            signals: Array, acc: Array, threads: int = 1,
-            noise: Array | None = None) -> tuple[Index, Array]:  # fmt: skip
+            signals: Array, acc: Array, threads: int = 1, noise: Array | None = None,
+            mujoco: tuple[Any, Any] | None = None) -> tuple[Index, Array]:  # fmt: skip
         """Run every row of the batch; (outcome, rho_final) per run. The arrays are C-ordered
         float64: P (B, len(varying)), x (B, 2n) overwritten with the last states, refs
         (3, steps + 1, n), series (B, 3, rows, n), signals (B, log_size, rows), acc
         (B, RUNNING_ROWS, n), noise (B, steps + 1, columns) the sensors' draws
-        (:func:`~robustarm.fast.conditions.noise_table`; None without noisy sensors). Threads
+        (:func:`~robustarm.fast.conditions.noise_table`; None without noisy sensors); mujoco:
+        (mjModel, mjData) per run (``mujoco``'s objects) where MuJoCo steps the plant. Threads
         split the batch; ctypes lets go of the GIL meanwhile."""
         B = x.shape[0]
         steps = refs.shape[1] - 1
@@ -86,6 +87,10 @@ class CompiledLoop:
         for a in (P, x, refs, series, signals, acc, noise):
             if a.dtype != np.float64 or not a.flags.c_contiguous:
                 raise ValueError("the compiled loop takes C-ordered float64 arrays")
+        models = datas = None
+        if mujoco is not None:  # the addresses of MuJoCo's structs, one per run
+            models = (ctypes.c_void_p * B)(*(m._address for m in mujoco[0]))
+            datas = (ctypes.c_void_p * B)(*(d._address for d in mujoco[1]))
         function = getattr(self.library, loop_c.ENTRY)
         function.restype = None
         L, D = ctypes.c_long, ctypes.c_double
@@ -99,6 +104,7 @@ class CompiledLoop:
                 pointer(series.ctypes.data), pointer(signals.ctypes.data),
                 pointer(acc.ctypes.data), pointer(outcome.ctypes.data),
                 pointer(rho_final.ctypes.data), ctypes.c_int(1), pointer(noise.ctypes.data),
+                models, datas,
             )  # fmt: skip
 
         threads = max(1, min(int(threads), B))
@@ -234,14 +240,20 @@ def compiled_loop(
     varying: Iterable[int] = (),
     conditions: Conditions | None = None,
     after: Any = None,
+    *,
+    mujoco: bool = False,
 ) -> CompiledLoop:
     """The loop of ``controller`` on a plant of ``plant_model``'s family, the packed entries
     ``varying`` read per run (the others folded from ``plant_model``), under ``conditions``
-    (``after``: the plant's model after its payload change). Raises ConfigError where the
-    generator has no C for a part, CompilerMissingError where no compiler is found."""
+    (``after``: the plant's model after its payload change); ``mujoco``: MuJoCo steps the plant
+    (its model and data are run-time inputs: one loop serves every MuJoCo plant of the size).
+    Raises ConfigError where the generator has no C for a part, CompilerMissingError where no
+    compiler is found."""
     varying = tuple(int(k) for k in varying)
     conditions = conditions or Conditions()
-    name = description(plant_model, controller, varying, conditions, after)
+    n = int(plant_model.n)
+    shown = ("MuJoCo", n, mujoco_flags()) if mujoco else plant_model
+    name = description(shown, controller, varying, conditions, after)
     if name is not None and name in _LOADED:
         return _LOADED[name]
     found = recorded(name) if name is not None else None
@@ -256,14 +268,13 @@ def compiled_loop(
 
     lib = controller_library(controller, PREFIX, Provenance(**PROVENANCE), simulated=True)
     privileged = getattr(controller, "vdot_source", "") == "plant_acceleration"
-    plant = plant_code(plant_model, varying)
+    plant_text = "" if mujoco else plant_code(plant_model, varying).text
     names = lib.log_names
     rho = names.index("rho") if "rho" in names else None
     log_size = len(names)
-    n = int(plant_model.n)
     after_text = "" if after is None else plant_code(after, (), prefix="after").text
     unit = loop_c.loop_source(
-        lib, plant.text, privileged=privileged, rho_index=rho,
+        lib, plant_text, privileged=privileged, rho_index=rho, mujoco=mujoco,
         conditions=defines(conditions),
         extra_log=extra_log(conditions, n, f"{PREFIX.upper()}_LOG_SIZE"),
         signals=log_size + n * len(conditions.signals(n)), after=after_text,
@@ -274,7 +285,8 @@ def compiled_loop(
     # Named by the law's shape: a design that differs only in the constants' values loads this
     # build and sets its numbers (no compiler run per tuning trial).
     path = toolchain.build(files, "loop.c", key={"controller": lib.shape, "loop.c": unit,
-                                                 "loop.meta": meta})  # fmt: skip
+                                                 "loop.meta": meta},
+                           flags=mujoco_flags() if mujoco else ())  # fmt: skip
     law = tuple(v for c in lib.constants for v in c.values)
     source = (path.parent / lib.source_name).read_text(encoding="utf-8")
     loop = CompiledLoop(toolchain.load(path), plant_model.n, log_size, varying, path.parent,
@@ -283,6 +295,24 @@ def compiled_loop(
         record(name, path.parent, law)
         _LOADED[name] = loop
     return loop
+
+
+def mujoco_flags() -> tuple[str, ...]:
+    """The compiler flags of a loop that calls MuJoCo: the ``mujoco`` package's headers and its
+    library (linked by path, found again at load time through the rpath); ConfigError where
+    the package is missing or ships no library to link."""
+    import importlib.util
+
+    from robustarm.resources import ConfigError
+
+    spec = importlib.util.find_spec("mujoco")
+    if spec is None or spec.origin is None:
+        raise ConfigError("a MuJoCo plant needs the mujoco package: pip install mujoco")
+    folder = Path(spec.origin).parent
+    found = sorted(folder.glob("libmujoco.so*")) + sorted(folder.glob("libmujoco*.dylib"))
+    if not (folder / "include" / "mujoco" / "mujoco.h").is_file() or not found:
+        raise ConfigError(f"the mujoco package in {folder} has no C header or library to link")
+    return (f"-I{folder / 'include'}", str(found[0]), f"-Wl,-rpath,{folder}")
 
 
 def record(name: str, folder: Path, law: tuple[float, ...] = ()) -> None:

@@ -109,6 +109,8 @@ typedef struct loop_context {
     const double *delayed;  /* with the delay: the torque already decided for this period */
     double dt;              /* T_s [s] */
     const double *x;        /* the true state [q; q̇] at the sample (the law reads the sensors') */
+    const void *mj_model;   /* with MuJoCo as the plant: this run's mjModel and mjData */
+    void *mj_data;
 } loop_context;
 
 static void disturbance(double t, double *tau)
@@ -157,6 +159,37 @@ static void limit(const double *command, const double *previous, double dt, doub
     (void)dt;
 }
 
+#ifdef MUJOCO_PLANT
+static void mujoco_advance(const loop_context *c, double *x, const double *tau, double t,
+    double h, long substeps)
+{
+    /* models.tree.mujoco_engine.MujocoEngine.advance: the state in, `substeps` mj_step of h
+       (MuJoCo's RK4) with τ held and the disturbance taken at the start of each step, out */
+    const mjModel *m = (const mjModel *)c->mj_model;
+    mjData *d = (mjData *)c->mj_data;
+    long j;
+    int i;
+    for (i = 0; i < N; ++i) {
+        d->qpos[i] = x[i];
+        d->qvel[i] = x[N + i];
+    }
+    for (j = 0; j < substeps; ++j) {
+#if defined(DIST_CONSTANT) || defined(DIST_AMPLITUDE) || defined(DIST_STEP)
+        double extra[N];
+        for (i = 0; i < N; ++i) extra[i] = 0.0;
+        disturbance(t + (double)j * h, extra);
+        for (i = 0; i < N; ++i) d->qfrc_applied[i] = tau[i] + extra[i];
+#else
+        for (i = 0; i < N; ++i) d->qfrc_applied[i] = tau[i];
+#endif
+        mj_step(m, d);
+    }
+    for (i = 0; i < N; ++i) {
+        x[i] = d->qpos[i];
+        x[N + i] = d->qvel[i];
+    }
+}
+#else
 static void acceleration(const loop_context *c, double t, const double *q, const double *dq,
     const double *tau, double *ddq)
 {
@@ -183,6 +216,7 @@ static void derivative(const loop_context *c, double t, const double *x, const d
     for (i = 0; i < N; ++i) out[i] = x[N + i];
     acceleration(c, t, x, x + N, tau, out + N);
 }
+#endif
 
 static void measure(long k, double dt, const double *noise, const double *x, double *q_m,
     double *dq_m, double *q_previous)
@@ -223,7 +257,7 @@ static void measure(long k, double dt, const double *noise, const double *x, dou
 static long run_one(const double *plant_p, double *x, const double *refs, long steps, double dt,
     long substeps, double bound, long log_every, long rows, double late_start,
     double tolerance, double *series, double *signals, double *acc, int with_metrics,
-    double *rho_final, const double *noise)
+    double *rho_final, const double *noise, const void *mj_model, void *mj_data)
 {
     @PREFIX@_state s;
     loop_context c;
@@ -241,6 +275,8 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
     c.delayed = delayed;
     c.dt = dt;
     c.x = x;
+    c.mj_model = mj_model;
+    c.mj_data = mj_data;
     /* the controller starts from what it reads, as a real one would (simulate.py) */
     measure(0, dt, noise, x, q_m, dq_m, q_previous);
     @PREFIX@_init(&s, q_m, dq_m);
@@ -297,6 +333,13 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
         if (k == steps) break;
         for (i = 0; i < N; ++i) previous[i] = tau[i];
         /* τ held over [t_k, t_k+1) (ZOH); RK4 with `substeps` steps (integrators.rk4_step_timed) */
+#ifdef MUJOCO_PLANT
+        mujoco_advance(&c, x, tau, t, h, substeps);
+        (void)sub;
+        (void)stage;
+        (void)ks;
+        (void)xs;
+#else
         for (sub = 0; sub < substeps; ++sub) {
             const double t0 = t + (double)sub * h;
             for (stage = 0; stage < 4; ++stage) {
@@ -313,6 +356,7 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
             for (i = 0; i < 2 * N; ++i)
                 x[i] = x[i] + (h / 6.0) * (ks[0][i] + 2 * ks[1][i] + 2 * ks[2][i] + ks[3][i]);
         }
+#endif
         status = state_status(x, bound);
         if (status != @OK@) return status * (steps + 1) + k;
     }
@@ -324,11 +368,13 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
 /* Runs b0 … b1 − 1 of a batch. Per run b: plant_p + b·n_params its varying plant parameters,
    x + b·2N its initial state (overwritten with the last), series + b·3·rows·N, signals +
    b·SIGNALS·rows, acc + b·RUNNING_ROWS·N, noise + b·(steps + 1)·NOISE_ROW its sensors' noise;
-   outcome[b] = status·(steps + 1) + k_last. */
+   outcome[b] = status·(steps + 1) + k_last; with MuJoCo as the plant, mj_models[b] and
+   mj_datas[b] its mjModel and mjData (NULL otherwise). */
 void @ENTRY@(long b0, long b1, long n_params, const double *plant_p, double *x,
     const double *refs, long steps, double dt, long substeps, double bound, long log_every,
     long rows, double late_start, double tolerance, double *series, double *signals,
-    double *acc, long *outcome, double *rho_final, int with_metrics, const double *noise)
+    double *acc, long *outcome, double *rho_final, int with_metrics, const double *noise,
+    const void *const *mj_models, void *const *mj_datas)
 {
     long b;
     for (b = b0; b < b1; ++b)
@@ -336,7 +382,8 @@ void @ENTRY@(long b0, long b1, long n_params, const double *plant_p, double *x,
                              bound, log_every, rows, late_start, tolerance,
                              series + b * 3 * rows * N, signals + b * SIGNALS * rows,
                              acc + b * @ROWS@ * N, with_metrics, rho_final + b,
-                             noise + b * (steps + 1) * NOISE_ROW);
+                             noise + b * (steps + 1) * NOISE_ROW,
+                             mj_models ? mj_models[b] : 0, mj_datas ? mj_datas[b] : 0);
 }
 """
 
@@ -361,6 +408,10 @@ PLANT_ACCELERATION = """static void plant_acceleration(const void *plant, const 
     acceleration(c, c->t, c->x, c->x + N, applied, ddq);
 }
 """
+
+
+# With MuJoCo as the plant: its header first (the controller's N macro would rename its fields).
+MUJOCO_HEAD = "#define MUJOCO_PLANT\n#include <mujoco/mujoco.h>\n"
 
 
 def _set_law(lib: Library) -> str:
@@ -390,11 +441,13 @@ def loop_source(
     extra_log: str = "(void)0;",
     signals: int | None = None,
     after: str = "",
+    mujoco: bool = False,
 ) -> str:
     """The translation unit: the controller's source (included by name, so the file compiled is
     the file written), the plant's ``plant_forward`` text (and ``after_forward``, the plant
     after a payload change), the conditions' constants (:mod:`.conditions`) and the loop;
-    ``signals`` the rows logged per sample (the law's and the conditions')."""
+    ``signals`` the rows logged per sample (the law's and the conditions'); ``mujoco``: MuJoCo
+    steps the plant (``plant`` is then empty: the mjModel and mjData are run-time inputs)."""
     log_size = f"{lib.prefix.upper()}_LOG_SIZE"
     values = {
         "SUM_SQ": ACC_SUM_SQ,
@@ -426,7 +479,8 @@ def loop_source(
         text = text.replace(f"@{key}@", str(value))
     head = (
         "/* robustarm's compiled closed loop: generated, do not edit. */\n"
-        f"#define {lib.prefix.upper()}_CONSTANT  /* empty: the law's numbers are set by "
+        + (MUJOCO_HEAD if mujoco else "")
+        + f"#define {lib.prefix.upper()}_CONSTANT  /* empty: the law's numbers are set by "
         f"{SET_LAW} */\n"
         f'#include "{lib.source_name}"\n\n{_set_law(lib)}\n\n'
         "/* == the plant (robustarm.codegen.plant_c) ========================================= */\n"

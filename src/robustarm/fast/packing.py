@@ -123,6 +123,31 @@ def prepare(plant: Plant, controller: Controller) -> Prepared | str:
     return Prepared(model, packed, controller)
 
 
+def mujoco_support(plant: Plant, controller: Controller) -> str | None:
+    """None when a MuJoCo plant can be driven by the compiled loop (MuJoCo's mj_step called from
+    the C, the law's exported C), else why not: the reference loop drives it then."""
+    from robustarm.fast import toolchain
+
+    try:
+        toolchain.compiler()
+    except toolchain.CompilerMissingError as missing:
+        return str(missing)
+    if type(plant) is not Plant or plant.engine is None:
+        return "not a MuJoCo plant"
+    if type(controller) not in laws_with_c():
+        return f"no compiled form of the controller {type(controller).__name__}"
+    if getattr(controller, "needs_plant_acceleration", False):
+        return "V̇ from the plant's acceleration (the reference loop asks MuJoCo for it)"
+    if plant.payload_change is not None:
+        return "a payload change"
+    packed = pack_model(getattr(controller, "model", None))
+    if isinstance(packed, str):
+        return f"the controller's model: {packed}"
+    if packed.fv.shape != (plant.n,):
+        return "the controller's model and the plant have different numbers of joints"
+    return None
+
+
 def compiled_support(plant: Plant, controller: Controller) -> str | None:
     """None when ``simulate`` can run this plant and controller compiled, else the reason."""
     packed = prepare(plant, controller)
@@ -135,6 +160,7 @@ __all__ = [
     "PackedModel",
     "Prepared",
     "compiled_support",
+    "mujoco_support",
     "pack_model",
     "prepare",
 ]

@@ -91,12 +91,15 @@ def loop_key(files: dict[str, str], command: tuple[str, ...]) -> str:
     return digest.hexdigest()[:32]
 
 
-def build(files: dict[str, str], main: str, key: dict[str, str] | None = None) -> Path:
+def build(files: dict[str, str], main: str, key: dict[str, str] | None = None,
+          flags: tuple[str, ...] = ()) -> Path:  # fmt: skip
     """The built library of these source files (name → text; ``main`` the unit compiled),
     from the cache or compiled now. ``key``: the texts that name the build where the files
-    differ in what the machine code does not depend on (default: the files)."""
+    differ in what the machine code does not depend on (default: the files); ``flags``: more
+    for the compiler and linker (a header folder, a library to link)."""
     command = compiler()
-    folder = cache_root() / "loops" / loop_key(files if key is None else key, command)
+    named = dict(files if key is None else key) | {"flags": " ".join(flags)}
+    folder = cache_root() / "loops" / loop_key(named, command)
     library = folder / LIBRARY
     if library.is_file():
         return library
@@ -105,7 +108,7 @@ def build(files: dict[str, str], main: str, key: dict[str, str] | None = None) -
     try:
         for name, text in files.items():
             (work / name).write_text(text, encoding="utf-8")
-        out = [*command, *FLAGS, str(work / main), "-o", str(work / LIBRARY), "-lm"]
+        out = [*command, *FLAGS, str(work / main), "-o", str(work / LIBRARY), "-lm", *flags]
         done = subprocess.run(out, capture_output=True, text=True, check=False)
         if done.returncode != 0:
             first = next((x for x in done.stderr.splitlines() if "error" in x), done.stderr)
