@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -58,6 +59,21 @@ def test_damping_friction_loss_and_armature_change_the_plant() -> None:
     assert 'damping="2.0"' in theirs.plant.engine.xml
     a, b = _run(ours), _run(theirs)
     assert not b.diverged and np.max(np.abs(a.q - b.q)) > 1e-4
+
+
+def test_the_plant_s_friction_is_mujoco_s_too() -> None:
+    """[plant.friction] (an identified model's) is not dropped by switching the engine: its
+    viscous part is MuJoCo's damping, and with viscous friction alone the plants agree."""
+    viscous = "plant.friction.viscous=[0.5, 0.4, 0.3, 0.3, 0.1, 0.1, 0.1]"
+    ours, theirs = _pair("panda_computed_torque", "simulation.t_final=2", viscous)
+    assert 'damping="0.5"' in theirs.plant.engine.xml and 'damping="0.1"' in theirs.plant.engine.xml
+    a, b = _run(ours), _run(theirs)
+    assert np.max(np.abs(a.q - b.q)) <= 1e-6
+    coulomb = "plant.friction.coulomb=[0.2, 0.2, 0.2, 0.2, 0.1, 0.1, 0.1]"
+    _, dry = _pair("panda_computed_torque", "simulation.t_final=2", coulomb,
+                   "plant.mujoco.frictionloss=[0.1, 0.1, 0.1, 0.1, 0, 0, 0]")  # fmt: skip
+    losses = re.findall(r'frictionloss="([^"]*)"', dry.plant.engine.xml)
+    assert [float(v) for v in losses] == [0.1 + 0.2] * 4 + [0.1] * 3  # the sum, exactly
 
 
 def test_the_mjcf_escapes_names_and_compiles() -> None:

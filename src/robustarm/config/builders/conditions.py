@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any, TypeVar
 
+import numpy as np
+
 from robustarm.config import ConfigError, ExperimentConfig
 from robustarm.hardware import PayloadChange, Sensors
 from robustarm.models.base import Model
@@ -88,7 +90,24 @@ def _mujoco(config: ExperimentConfig, model: Model, change: Any) -> Any:
     if change is not None:
         raise ConfigError("plant.engine = 'mujoco': a payload change is not supported there yet")
     m = config.plant.mujoco
-    return MujocoEngine.from_tree(model, damping=m.damping, frictionloss=m.frictionloss,
+    n = model.n
+    for key in ("damping", "frictionloss", "armature"):
+        values = getattr(m, key)
+        if values and len(values) != n:  # before the friction is added to them
+            raise ConfigError(
+                f"plant.mujoco.{key} has {len(values)} values: expected {n}, one per joint"
+            )
+    # The plant's own friction ([plant.friction], an identified model's) is MuJoCo's too: its
+    # viscous coefficients add to the joints' damping, its Coulomb ones to their friction loss
+    # (MuJoCo's dry friction), so switching the engine does not drop it.
+    friction = model.joint_friction
+
+    def total(own: tuple[float, ...], plant: tuple[float, ...]) -> tuple[float, ...]:
+        return tuple(np.asarray(own or np.zeros(n)) + np.asarray(plant or np.zeros(n)))
+
+    damping = total(m.damping, friction.viscous)
+    frictionloss = total(m.frictionloss, friction.coulomb)
+    return MujocoEngine.from_tree(model, damping=damping, frictionloss=frictionloss,
                                   armature=m.armature)  # fmt: skip
 
 

@@ -149,6 +149,38 @@ def _uncertainty(settings: _Settings, folder: Path) -> CampaignFile | None:
         raise ConfigError(f"uncertainty = {settings.uncertainty!r}: {exc}") from None
 
 
+PATH_KEYS = ("plant.urdf", "model.file")  # values that name files, relative to their file
+
+
+def _anchored(key: str, value: Any, folder: Path) -> Any:
+    if key in PATH_KEYS and isinstance(value, str) and not Path(value).is_absolute():
+        return str((folder / value).resolve())
+    return value
+
+
+def _borrowed(source: CampaignFile) -> CampaignFile:
+    """The uncertainty campaign with the files its overrides, axes and variants name made
+    absolute against its own folder: the tuning file, which borrows them, may be elsewhere
+    (identify's campaign names its plants as plants/plant_1.urdf, beside it)."""
+    folder = source.folder
+
+    def pairs(overrides: tuple[Any, ...]) -> tuple[Any, ...]:
+        return tuple((k, _anchored(k, v, folder)) for k, v in overrides)
+
+    def axes(axes: tuple[Any, ...]) -> tuple[Any, ...]:
+        return tuple((k, tuple(_anchored(k, v, folder) for v in vals)) for k, vals in axes)
+
+    variants = []
+    for v in source.variants:
+        base = v.base
+        if base is not None and (folder / base).is_file():
+            base = str((folder / base).resolve())
+        variants.append(dataclasses.replace(v, base=base, overrides=pairs(v.overrides),
+                                            axes=axes(v.axes)))  # fmt: skip
+    return dataclasses.replace(source, overrides=pairs(source.overrides),
+                               axes=axes(source.axes), variants=tuple(variants))  # fmt: skip
+
+
 def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> TuningFile:
     """Read a tuning file's raw TOML table; ConfigError names the key, value and expectation."""
     allowed = {f.name for f in dataclasses.fields(_Settings)} | set(_RAW_KEYS)
@@ -173,6 +205,7 @@ def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> T
             f'parameters: two parameters are named {twice_named[0]!r}; give one a name = "..."'
         )
     source = _uncertainty(settings, folder)
+    source = None if source is None else _borrowed(source)
     base = settings.base or (source.base if source else "")
     if not base:
         raise ConfigError(
