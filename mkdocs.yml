@@ -80,6 +80,7 @@ nav:
   - How-to guides:
       - A URDF robot: howto/urdf.md
       - MuJoCo as the plant: howto/mujoco.md
+      - "A real arm end to end: the Gen3": howto/gen3.md
       - A wrong model: howto/wrong-model.md
       - Real-arm conditions: conditions.md
       - A campaign on a Dask cluster: howto/dask.md
