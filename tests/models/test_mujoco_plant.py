@@ -113,6 +113,69 @@ def test_bad_mujoco_plants_are_one_line_exit_2_and_nothing_written(
     assert not out.exists()
 
 
+GEN3 = Path(__file__).with_name("gen3_vendor.toml")  # the vendor's URDF, balanced
+
+
+def test_mujoco_s_own_urdf_parser_builds_the_plant_robustarm_builds() -> None:
+    """plant.mujoco.source = "urdf": MuJoCo reads the vendor's Gen3 URDF itself (its parser,
+    its compiler); closed loop, 2 s, it agrees with robustarm's plant from the same file
+    (measured 7.8e-16 rad) and with the tree's MJCF."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the vendor's shoulder link, balanced: said elsewhere
+        ours = build(load_experiment(GEN3, ()))
+        theirs = build(load_experiment(GEN3, ("plant.engine=mujoco", "plant.mujoco.source=urdf")))
+    assert "<robot" in theirs.plant.engine.xml and "<visual" not in theirs.plant.engine.xml
+    a, b = _run(ours), _run(theirs)
+    assert not b.diverged and b.t[-1] == pytest.approx(2.0)
+    assert np.max(np.abs(a.q - b.q)) <= 1e-6
+
+
+def _unbalanced_base(tmp_path: Path) -> Path:
+    """The Gen3 with its shoulder link made consistent but its base link (welded to the world,
+    which robustarm ignores) left as shipped: robustarm builds it, MuJoCo's compiler refuses."""
+    source = (GEN3.parent / "../../data/kinova_gen3/gen3.urdf").resolve().read_text()
+    fixed = source.replace(
+        'ixx="0.01457" ixy="1E-06" ixz="2E-07" iyy="0.004831" iyz="0.000148" izz="0.000409"',
+        'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"',
+    )
+    assert fixed != source
+    path = tmp_path / "gen3_base.urdf"
+    path.write_text(fixed, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("sets", "said"),
+    [
+        (("two_link_tree",), "must be a URDF (plant.urdf)"),  # a built-in tree robot
+        (("plant.payload=1.0",), "no payload and no locked joints"),
+        (
+            ("plant.urdf={unbalanced}", "plant.balance_inertia=false"),
+            "MuJoCo (its URDF parser) refuses it: Error: inertia must satisfy A + B >= C",
+        ),
+    ],
+    ids=["built_in_robot", "payload", "mujoco_refuses"],
+)
+def test_bad_urdf_sources_are_one_line_exit_2_and_nothing_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], sets: tuple[str, ...], said: str
+) -> None:
+    out = tmp_path / "run"
+    experiment = TWO_LINK_TREE if sets == ("two_link_tree",) else GEN3
+    argv = ["run", str(experiment), "--out", str(out), "--set", "plant.engine=mujoco",
+            "--set", "plant.mujoco.source=urdf"]  # fmt: skip
+    for s in sets if experiment == GEN3 else ():
+        if "{unbalanced}" in s:
+            s = s.format(unbalanced=_unbalanced_base(tmp_path))
+        argv += ["--set", s]
+    assert main(argv) == 2
+    err = [line for line in capsys.readouterr().err.strip().splitlines()
+           if "InconsistentInertia" not in line]  # fmt: skip
+    assert len(err) == 1 and said in err[0], err
+    assert not out.exists()
+
+
 def test_a_mujoco_plant_is_controlled_by_the_exported_c_law() -> None:
     """engine="auto" puts the law's exported library in the controller's place (the C that the
     robot runs); it agrees with the Python law (engine="reference") on the same MuJoCo plant."""

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 import tempfile
 import time
 from pathlib import Path
@@ -38,7 +36,6 @@ def bench_mujoco(quick: bool) -> list[Row]:
                     "", "")]  # fmt: skip
     import importlib
 
-    from robustarm.cli import main
     from robustarm.config import load_experiment
     from robustarm.config.builders import build
     from robustarm.experiments import resolve_experiment
@@ -81,12 +78,14 @@ def bench_mujoco(quick: bool) -> list[Row]:
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "panda_mujoco.toml"
         path.write_text(CAMPAIGN.format(samples=samples, t_final=t_final), encoding="utf-8")
+        from robustarm.workflows.campaign.grid import load_campaign
+        from robustarm.workflows.campaign.runner import run_campaign
+
         start = time.perf_counter()
-        with contextlib.redirect_stdout(io.StringIO()):  # its summary: not the bench's table
-            code = main(["campaign", str(path), "--out", str(Path(folder) / "out")])
+        outcome = run_campaign(load_campaign(path), Path(folder) / "out", progress=False)
         wall = time.perf_counter() - start
-    if code != 0:
-        return [*rows, Row("6 MuJoCo", f"the campaign failed (exit {code})", float("nan"), "", "")]
+    if outcome.failures or outcome.n_done != samples:
+        return [*rows, Row("6 MuJoCo", "the campaign failed", float("nan"), "", "")]
     case = f"campaign of {samples} MuJoCo Pandas × {t_final:g} s (payload 0-2 kg, CT), every core"
     rows.append(Row("6 MuJoCo", case, wall, "", "s", goal="" if quick else "< 120 s",
                     met=None if quick else wall < 120))  # fmt: skip

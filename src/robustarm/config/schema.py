@@ -46,8 +46,12 @@ class FrictionConfig:
 class MujocoConfig:
     """What MuJoCo adds to a MuJoCo plant (``plant.engine = "mujoco"``), per joint (empty: 0):
     joint damping [N·m·s/rad], dry friction loss [N·m] (MuJoCo's frictionloss, solved as a
-    constraint) and armature [kg·m²] (added to the tree's own)."""
+    constraint) and armature [kg·m²] (added to the tree's own); and where MuJoCo's model comes
+    from: ``source = "tree"``, the MJCF written from the tree robustarm holds (any tree plant,
+    its payload and locked joints included), or ``"urdf"``, the plant's URDF file read by
+    MuJoCo's own URDF parser and compiler (no payload, no locked joints; geometry dropped)."""
 
+    source: Literal["tree", "urdf"] = "tree"  # MJCF from robustarm's tree, or MuJoCo's URDF reader
     damping: tuple[float, ...] = ()  # (n,) joint damping [N·m·s/rad]
     frictionloss: tuple[float, ...] = ()  # (n,) MuJoCo's dry friction [N·m]
     armature: tuple[float, ...] = ()  # (n,) rotor inertia [kg·m²], added to the tree's

@@ -16,6 +16,7 @@ from robustarm.config import ConfigError, ExperimentConfig
 from robustarm.hardware import PayloadChange, Sensors
 from robustarm.models.base import Model
 from robustarm.plant import Plant
+from robustarm.resources import InputError
 
 T = TypeVar("T")
 
@@ -107,6 +108,20 @@ def _mujoco(config: ExperimentConfig, model: Model, change: Any) -> Any:
 
     damping = total(m.damping, friction.viscous)
     frictionloss = total(m.frictionloss, friction.coulomb)
+    if m.source == "urdf":
+        p = config.plant
+        if p.urdf is None or p.payload or p.locked_joints:
+            raise ConfigError(
+                "plant.mujoco.source = 'urdf': MuJoCo reads the plant's URDF file itself, so the "
+                "plant must be a URDF (plant.urdf) with no payload and no locked joints; use "
+                "source = 'tree' for the others"
+            )
+        try:
+            return MujocoEngine.from_urdf(p.urdf, model, balance=p.balance_inertia,
+                                          damping=damping, frictionloss=frictionloss,
+                                          armature=m.armature)  # fmt: skip
+        except InputError as error:  # the file is gone, too large, not XML
+            raise ConfigError(f"plant.urdf: {error}") from None
     return MujocoEngine.from_tree(model, damping=damping, frictionloss=frictionloss,
                                   armature=m.armature)  # fmt: skip
 

@@ -70,6 +70,45 @@ def _quaternion(R: Any) -> str:
     return " ".join(_number(v) for v in (q[3], q[0], q[1], q[2]))
 
 
+def joint_values(n: int, **given: Sequence[float]) -> dict[str, tuple[float, ...]]:
+    """Each of [plant.mujoco]'s per-joint lists checked (finite, >= 0, n of them; empty: 0)."""
+    out = {}
+    for key, raw in given.items():
+        values = tuple(float(v) for v in raw)
+        if not all(np.isfinite(v) and v >= 0 for v in values):
+            raise ConfigError(
+                f"plant.mujoco.{key} = {list(values)}: expected finite values >= 0, one per joint"
+            )
+        if values and len(values) != n:
+            raise ConfigError(
+                f"plant.mujoco.{key} has {len(values)} values: expected {n}, one per joint"
+            )
+        out[key] = values or (0.0,) * n
+    return out
+
+
+def urdf_for_mujoco(xml: str, *, balance: bool) -> str:
+    """A checked URDF's text for MuJoCo's own URDF parser: its kinematics and inertials as
+    written, its visual and collision geometry dropped (contacts are off, and MuJoCo would need
+    the meshes), and a <mujoco><compiler> that keeps the inertials (``balanceinertia`` where
+    the user asked for the repair: MuJoCo then also balances a link robustarm leaves alone,
+    e.g. a base welded to the world)."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(xml)
+    for link in root.iter("link"):
+        for tag in ("visual", "collision"):
+            for element in link.findall(tag):
+                link.remove(element)
+    for old in root.findall("mujoco"):
+        root.remove(old)
+    extension = ET.SubElement(root, "mujoco")
+    ET.SubElement(extension, "compiler", angle="radian", fusestatic="true",
+                  inertiafromgeom="false", discardvisual="true",
+                  balanceinertia="true" if balance else "false")  # fmt: skip
+    return ET.tostring(root, encoding="unicode")
+
+
 def tree_mjcf(
     model: Any,
     *,
@@ -85,19 +124,7 @@ def tree_mjcf(
     n = int(tree.nv)
     if tree.nq != n or tree.njoints - 1 != n:
         raise ConfigError("plant.engine = 'mujoco': only trees of one-degree-of-freedom joints")
-    per_joint = {}
-    for key, values in (("damping", damping), ("frictionloss", frictionloss),
-                        ("armature", armature)):  # fmt: skip
-        values = tuple(float(v) for v in values)
-        if not all(np.isfinite(v) and v >= 0 for v in values):
-            raise ConfigError(
-                f"plant.mujoco.{key} = {list(values)}: expected finite values >= 0, one per joint"
-            )
-        if values and len(values) != n:
-            raise ConfigError(
-                f"plant.mujoco.{key} has {len(values)} values: expected {n}, one per joint"
-            )
-        per_joint[key] = values or (0.0,) * n
+    per_joint = joint_values(n, damping=damping, frictionloss=frictionloss, armature=armature)
     children: dict[int, list[int]] = {}
     for j in range(1, tree.njoints):
         children.setdefault(int(tree.parents[j]), []).append(j)
@@ -146,4 +173,4 @@ def tree_mjcf(
     ])  # fmt: skip
 
 
-__all__ = ["tree_mjcf"]
+__all__ = ["joint_values", "tree_mjcf", "urdf_for_mujoco"]

@@ -39,24 +39,50 @@ class MujocoEngine:
         cls, tree_model: Any, *, damping: Any = (), frictionloss: Any = (), armature: Any = ()
     ) -> MujocoEngine:
         """The engine of a PinocchioModel; ConfigError where MuJoCo cannot have it."""
-        try:
-            import mujoco
-        except ImportError:
-            raise ConfigError(
-                "plant.engine = 'mujoco' needs the mujoco package: .venv/bin/pip install "
-                "'.[mujoco]' (or pip install mujoco)"
-            ) from None
+        mujoco = _import_mujoco()
         from robustarm.models.tree.mjcf import tree_mjcf
 
         xml = tree_mjcf(tree_model, damping=damping, frictionloss=frictionloss,
                         armature=armature)  # fmt: skip
-        try:
-            model = mujoco.MjModel.from_xml_string(xml)
-        except ValueError as error:  # MuJoCo's compiler refused it: its one-line reason
-            first = str(error).strip().splitlines()[0] if str(error).strip() else "refused"
+        model = _compiled(mujoco, xml, "its compiler")
+        return cls(xml, model, mujoco.MjData(model))
+
+    @classmethod
+    def from_urdf(
+        cls, path: str, tree_model: Any, *, balance: bool = False, damping: Any = (),
+        frictionloss: Any = (), armature: Any = (),
+    ) -> MujocoEngine:  # fmt: skip
+        """The engine of the URDF at ``path`` as MuJoCo's own URDF parser and compiler read it
+        (``plant.mujoco.source = "urdf"``); ``tree_model`` the plant robustarm built from the
+        same file, whose joints (names, order), gravity and armature it must match. MuJoCo's
+        joint limits are off and contacts disabled, as in robustarm's plant; damping, friction
+        loss and armature are set per joint as for the tree's MJCF. ConfigError where MuJoCo
+        cannot read it or reads other joints."""
+        mujoco = _import_mujoco()
+        from robustarm.models.tree.mjcf import joint_values, urdf_for_mujoco
+        from robustarm.models.tree.physics import check_urdf_source
+
+        checked = check_urdf_source(path, inconsistent="balance" if balance else "refuse")
+        xml = urdf_for_mujoco(checked.xml, balance=balance)
+        model = _compiled(mujoco, xml, "its URDF parser")
+        names = tuple(model.joint(i).name for i in range(model.njnt))
+        if model.nq != model.nv or names != tuple(tree_model.joint_names):
             raise ConfigError(
-                f"plant.engine = 'mujoco': MuJoCo does not compile it: {first}"
-            ) from None
+                f"plant.mujoco.source = 'urdf': MuJoCo reads the joints {list(names)} from "
+                f"{path}, robustarm's plant has {list(tree_model.joint_names)} (locked joints?): "
+                "use source = 'tree'"
+            )
+        n = int(model.nv)
+        per_joint = joint_values(n, damping=damping, frictionloss=frictionloss, armature=armature)
+        model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+        model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        model.opt.gravity[:] = np.asarray(tree_model.tree.gravity.linear)
+        model.jnt_limited[:] = 0
+        model.dof_damping[:] = per_joint["damping"]
+        model.dof_frictionloss[:] = per_joint["frictionloss"]
+        model.dof_armature[:] = np.asarray(per_joint["armature"]) + np.asarray(
+            tree_model.tree.armature
+        )
         return cls(xml, model, mujoco.MjData(model))
 
     @property
@@ -96,6 +122,27 @@ class MujocoEngine:
         data.qfrc_applied[:] = tau
         mujoco.mj_forward(self.model, data)
         return np.array(data.qacc)
+
+
+def _import_mujoco() -> Any:
+    try:
+        import mujoco
+    except ImportError:
+        raise ConfigError(
+            "plant.engine = 'mujoco' needs the mujoco package: .venv/bin/pip install "
+            "'.[mujoco]' (or pip install mujoco)"
+        ) from None
+    return mujoco
+
+
+def _compiled(mujoco: Any, xml: str, reader: str) -> Any:
+    """MuJoCo's model of ``xml``, or ConfigError with MuJoCo's one-line reason."""
+    try:
+        return mujoco.MjModel.from_xml_string(xml)
+    except ValueError as error:  # MuJoCo refused it: its one-line reason
+        first = str(error).strip().splitlines()[0] if str(error).strip() else "refused"
+        said = f"plant.engine = 'mujoco': MuJoCo ({reader}) refuses it: {first}"
+        raise ConfigError(said) from None
 
 
 __all__ = ["MujocoEngine"]
