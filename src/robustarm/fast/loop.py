@@ -12,13 +12,14 @@ plant, robustarm's version and the generator's own source files) that names the 
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import dataclasses
 import hashlib
 import inspect
 import os
 import threading
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -108,12 +109,7 @@ class CompiledLoop:
             )  # fmt: skip
 
         threads = max(1, min(int(threads), B))
-        law = np.ascontiguousarray(self.law, dtype=float) if self.law else np.zeros(1)
-        # The law's numbers are the library's globals: one design at a time per library.
-        with _LOCKS.setdefault(self.folder, threading.Lock()):
-            setter = getattr(self.library, loop_c.SET_LAW)
-            setter.restype = None
-            setter(pointer(law.ctypes.data))
+        with _law_set(self):
             if threads == 1:
                 call(0, B)
             else:
@@ -205,7 +201,43 @@ def description(*parts: Any) -> str | None:
 # -- building ---------------------------------------------------------------------------------
 
 _LOADED: dict[str, CompiledLoop] = {}
-_LOCKS: dict[Path, threading.Lock] = {}
+
+
+@dataclass
+class _Slot:
+    """A library's law numbers in this process: which design's are set, how many runs use them."""
+
+    numbers: tuple[float, ...] | None = None
+    running: int = 0
+    changed: threading.Condition = field(default_factory=threading.Condition)
+
+
+_SLOTS: dict[Path, _Slot] = {}
+_SLOTS_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _law_set(loop: CompiledLoop) -> Iterator[None]:
+    """The loop's law numbers in its library for the block: runs of one design share them
+    (threads at once), another design waits until they are done (the numbers are globals)."""
+    with _SLOTS_LOCK:
+        slot = _SLOTS.setdefault(loop.folder, _Slot())
+    with slot.changed:
+        while slot.running and slot.numbers != loop.law:
+            slot.changed.wait()
+        if slot.numbers != loop.law:
+            law = np.ascontiguousarray(loop.law, dtype=float) if loop.law else np.zeros(1)
+            setter = getattr(loop.library, loop_c.SET_LAW)
+            setter.restype = None
+            setter(ctypes.c_void_p(law.ctypes.data))
+            slot.numbers = loop.law
+        slot.running += 1
+    try:
+        yield
+    finally:
+        with slot.changed:
+            slot.running -= 1
+            slot.changed.notify_all()
 
 
 def index_path(name: str) -> Path:

@@ -98,3 +98,25 @@ def test_a_runs_seed_seeds_its_sensors() -> None:
     swept = expand(parse_campaign(text, folder=Path("."), default_name="c"))
     seeds = [run_spec(swept, i).config.simulation.noise_seed for i in range(swept.n_runs)]
     assert seeds[0] != seeds[2] and seeds[1] != seeds[3]
+
+
+def test_mujoco_runs_side_by_side_equal_the_runs_in_turn() -> None:
+    """MuJoCo plants run one by one in the compiled loop (mj_step with the GIL let go): with two
+    threads, two designs of one law (one library, its numbers set per design) on two payloads
+    each give, in order, exactly the numbers they give one after the other."""
+    import pytest
+
+    pytest.importorskip("mujoco")
+    sets = ("plant.engine=mujoco", "simulation.t_final=0.3")
+    experiments = [
+        build(load_experiment(resolve_experiment("panda_computed_torque"),
+                              (*sets, f"plant.payload={m}", f"controller.Kp={[k] * 7}")))
+        for k in (100.0, 400.0) for m in (0.0, 1.5)
+    ]  # fmt: skip
+    in_turn = chunk_metrics(experiments, threads=1)
+    side_by_side = chunk_metrics(experiments, threads=2)
+    for a, b in zip(in_turn, side_by_side, strict=True):
+        for key, value in a.items():
+            np.testing.assert_array_equal(np.asarray(value), np.asarray(b[key]), err_msg=key)
+    late = [float(np.max(m["late_max_error"])) for m in in_turn]
+    assert len(set(late)) == 4  # four different runs, not one four times

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Hashable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -28,7 +29,7 @@ import numpy as np
 from robustarm.config.builders import Experiment
 from robustarm.fast.batch import simulate_batch
 from robustarm.fast.loop import description
-from robustarm.fast.packing import Prepared, prepare
+from robustarm.fast.packing import Prepared, mujoco_support, prepare
 from robustarm.simulate import run_simulation
 
 Metrics = dict[str, Any]
@@ -170,7 +171,25 @@ def chunk_metrics(experiments: Sequence[Experiment], *, threads: int = 1) -> lis
         )
         for i, metrics in zip(members, rows, strict=True):
             out[i] = metrics
-    for i in alone:
+
+    def alone_metrics(i: int) -> Metrics:
         e = experiments[i]
-        out[i] = run_simulation(e.plant, e.controller, e.trajectory, e.options).metrics()
+        return run_simulation(e.plant, e.controller, e.trajectory, e.options).metrics()
+
+    # MuJoCo plants run one by one, each in the compiled loop that calls mj_step with the GIL
+    # let go: threads run them side by side (each run has its own mjData); the others in turn.
+    side_by_side = [i for i in alone if threads > 1 and _mujoco_compiled(experiments[i])]
+    for i in alone:
+        if i not in side_by_side:
+            out[i] = alone_metrics(i)
+    if side_by_side:
+        with ThreadPoolExecutor(min(threads, len(side_by_side))) as pool:
+            for i, metrics in zip(side_by_side, pool.map(alone_metrics, side_by_side),
+                                  strict=True):  # fmt: skip
+                out[i] = metrics
     return [m for m in out if m is not None]
+
+
+def _mujoco_compiled(experiment: Experiment) -> bool:
+    plant = experiment.plant
+    return plant.engine is not None and mujoco_support(plant, experiment.controller) is None
