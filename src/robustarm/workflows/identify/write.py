@@ -187,7 +187,9 @@ def campaign_table(folder: Path, ident: Identification, seed: int = 0) -> dict[s
         name = f"plant_{k + 1}"
         (folder / "plants" / f"{name}.urdf").write_text(tree_urdf(drawn, name), encoding="utf-8")  # type: ignore[arg-type]
         variants[name] = {"set": {"plant.urdf": f"plants/{name}.urdf"}}
-    table |= {"samples": 1, "chunk_size": 1, "grid": {"variants": variants}}
+    # Four plants a chunk: a chunk's plants are one compiled batch (their tree numbers the loop's
+    # run-time inputs), so the 8 plants build 2 loops, not 8, and still fill 2 workers.
+    table |= {"samples": 1, "chunk_size": 4, "grid": {"variants": variants}}
     table["notes"] = (
         f"The identified model (model.toml) against {CAMPAIGN_PLANTS} plants drawn from the "
         "identified parameters' normal distribution (log-Cholesky parameters, correlations "
