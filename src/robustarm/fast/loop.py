@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import dataclasses
+import functools
 import hashlib
 import inspect
 import os
@@ -290,7 +291,7 @@ def compiled_loop(
         return _LOADED[name]
     found = recorded(name) if name is not None else None
     if name is not None and found is not None:
-        loop = _load(found[0], plant_model.n, varying, conditions, found[1])
+        loop = _load(found[0], n, varying, conditions, found[1])
         _LOADED[name] = loop
         return loop
     # The generator imports sympy (0.3 s): only where a loop is generated, never to load one.
@@ -321,14 +322,15 @@ def compiled_loop(
                            flags=mujoco_flags() if mujoco else ())  # fmt: skip
     law = tuple(v for c in lib.constants for v in c.values)
     source = (path.parent / lib.source_name).read_text(encoding="utf-8")
-    loop = CompiledLoop(toolchain.load(path), plant_model.n, log_size, varying, path.parent,
-                        source, conditions, law)  # fmt: skip
+    loop = CompiledLoop(toolchain.load(path), n, log_size, varying, path.parent, source,
+                        conditions, law)  # fmt: skip
     if name is not None:
         record(name, path.parent, law)
         _LOADED[name] = loop
     return loop
 
 
+@functools.cache
 def mujoco_flags() -> tuple[str, ...]:
     """The compiler flags of a loop that calls MuJoCo: the ``mujoco`` package's headers and its
     library (linked by path, found again at load time through the rpath); ConfigError where

@@ -93,28 +93,45 @@ class Prepared:
     controller: Any
 
 
-def prepare(plant: Plant, controller: Controller) -> Prepared | str:
-    """The packed plant and controller models for the compiled loop, or why there are none."""
+def _no_compiler() -> str | None:
+    """Why no loop can be built (no C compiler), or None."""
     from robustarm.fast import toolchain
 
     try:
         toolchain.compiler()
     except toolchain.CompilerMissingError as missing:
         return str(missing)
-    if type(plant) is not Plant:
-        return f"no compiled form of the plant {type(plant).__name__}"
-    if plant.engine is not None:
-        return "a MuJoCo plant: MuJoCo steps it, the reference loop drives it"
-    model = pack_model(plant.model)
-    if isinstance(model, str):
-        return f"the plant's model: {model}"
+    return None
+
+
+def _controller(controller: Controller, n: int) -> PackedModel | str:
+    """The controller's packed model where its law has C and its model fits n joints, else why
+    not (for both the compiled loop's plants: robustarm's and MuJoCo's)."""
     if type(controller) not in laws_with_c():
         return f"no compiled form of the controller {type(controller).__name__}"
     packed = pack_model(getattr(controller, "model", None))
     if isinstance(packed, str):
         return f"the controller's model: {packed}"
-    if packed.fv.shape != model.fv.shape:
+    if packed.fv.shape != (n,):
         return "the controller's model and the plant have different numbers of joints"
+    return packed
+
+
+def prepare(plant: Plant, controller: Controller) -> Prepared | str:
+    """The packed plant and controller models for the compiled loop, or why there are none."""
+    missing = _no_compiler()
+    if missing is not None:
+        return missing
+    if type(plant) is not Plant:
+        return f"no compiled form of the plant {type(plant).__name__}"
+    if plant.engine is not None:
+        return "a MuJoCo plant: see mujoco_support"
+    model = pack_model(plant.model)
+    if isinstance(model, str):
+        return f"the plant's model: {model}"
+    packed = _controller(controller, model.fv.shape[0])
+    if isinstance(packed, str):
+        return packed
     change = plant.payload_change
     if change is not None:
         after = pack_model(change.model)
@@ -126,26 +143,17 @@ def prepare(plant: Plant, controller: Controller) -> Prepared | str:
 def mujoco_support(plant: Plant, controller: Controller) -> str | None:
     """None when a MuJoCo plant can be driven by the compiled loop (MuJoCo's mj_step called from
     the C, the law's exported C), else why not: the reference loop drives it then."""
-    from robustarm.fast import toolchain
-
-    try:
-        toolchain.compiler()
-    except toolchain.CompilerMissingError as missing:
-        return str(missing)
+    missing = _no_compiler()
+    if missing is not None:
+        return missing
     if type(plant) is not Plant or plant.engine is None:
         return "not a MuJoCo plant"
-    if type(controller) not in laws_with_c():
-        return f"no compiled form of the controller {type(controller).__name__}"
     if getattr(controller, "needs_plant_acceleration", False):
         return "V̇ from the plant's acceleration (the reference loop asks MuJoCo for it)"
     if plant.payload_change is not None:
         return "a payload change"
-    packed = pack_model(getattr(controller, "model", None))
-    if isinstance(packed, str):
-        return f"the controller's model: {packed}"
-    if packed.fv.shape != (plant.n,):
-        return "the controller's model and the plant have different numbers of joints"
-    return None
+    packed = _controller(controller, plant.n)
+    return packed if isinstance(packed, str) else None
 
 
 def compiled_support(plant: Plant, controller: Controller) -> str | None:

@@ -80,6 +80,7 @@ def build_plant(config: ExperimentConfig, model: Model, after_change: Model | No
 
 def _mujoco(config: ExperimentConfig, model: Model, change: Any) -> Any:
     """The MuJoCo engine of a tree plant, or ConfigError saying what MuJoCo can take."""
+    from robustarm.models.tree.mjcf import joint_values
     from robustarm.models.tree.model import PinocchioModel
     from robustarm.models.tree.mujoco_engine import MujocoEngine
 
@@ -92,22 +93,17 @@ def _mujoco(config: ExperimentConfig, model: Model, change: Any) -> Any:
         raise ConfigError("plant.engine = 'mujoco': a payload change is not supported there yet")
     m = config.plant.mujoco
     n = model.n
-    for key in ("damping", "frictionloss", "armature"):
-        values = getattr(m, key)
-        if values and len(values) != n:  # before the friction is added to them
-            raise ConfigError(
-                f"plant.mujoco.{key} has {len(values)} values: expected {n}, one per joint"
-            )
+    own = joint_values(n, damping=m.damping, frictionloss=m.frictionloss)  # checked, n each
     # The plant's own friction ([plant.friction], an identified model's) is MuJoCo's too: its
     # viscous coefficients add to the joints' damping, its Coulomb ones to their friction loss
     # (MuJoCo's dry friction), so switching the engine does not drop it.
     friction = model.joint_friction
 
-    def total(own: tuple[float, ...], plant: tuple[float, ...]) -> tuple[float, ...]:
-        return tuple(np.asarray(own or np.zeros(n)) + np.asarray(plant or np.zeros(n)))
+    def total(key: str, plant: tuple[float, ...]) -> tuple[float, ...]:
+        return tuple(np.asarray(own[key]) + np.asarray(plant or np.zeros(n)))
 
-    damping = total(m.damping, friction.viscous)
-    frictionloss = total(m.frictionloss, friction.coulomb)
+    damping = total("damping", friction.viscous)
+    frictionloss = total("frictionloss", friction.coulomb)
     if m.source == "urdf":
         p = config.plant
         if p.urdf is None or p.payload or p.locked_joints:

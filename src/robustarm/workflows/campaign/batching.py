@@ -179,8 +179,9 @@ def chunk_metrics(experiments: Sequence[Experiment], *, threads: int = 1) -> lis
     # MuJoCo plants run one by one, each in the compiled loop that calls mj_step with the GIL
     # let go: threads run them side by side (each run has its own mjData); the others in turn.
     side_by_side = [i for i in alone if threads > 1 and _mujoco_compiled(experiments[i])]
+    threaded = set(side_by_side)
     for i in alone:
-        if i not in side_by_side:
+        if i not in threaded:
             out[i] = alone_metrics(i)
     if side_by_side:
         with ThreadPoolExecutor(min(threads, len(side_by_side))) as pool:
