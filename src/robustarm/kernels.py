@@ -7,9 +7,11 @@ sympy) or on recorded values (the tree recursions, :mod:`robustarm.codegen.tape`
 compiled loop's C. A kernel's body therefore sticks to straight arithmetic: scalar arithmetic,
 ``np.cos``/``np.sqrt``-style functions, indexing ``x[i]``, writes into output arrays
 (``out[i, j] = ...``), ``for i in range(x.shape[0])`` loops, and calls to other kernels and to
-the primitives below. The laws' kernels are the reference loop's; their C is written by the
-law emitters of :mod:`robustarm.codegen.laws`, step for step (the export check and the golden
-record hold the two together; generating those from the kernels too is the next step).
+the primitives below. The laws are the reference loop's; the C of a law written as straight
+arithmetic is taped from its Python (:mod:`robustarm.codegen.laws.traced`, which also takes the
+elementwise choices at the end of this module), the others' by the hand-written emitters of
+:mod:`robustarm.codegen.laws`, step for step (the export check and the golden record hold them
+together).
 
 Two other kinds of function sit at the edges of a kernel:
 
@@ -43,13 +45,14 @@ BOUNDARIES: dict[str, Callable[..., Any]] = {}
 
 
 def kernel(f: F) -> F:
-    """Mark ``f`` as arithmetic both engines run: keep its body numba-compatible (see above)."""
+    """Mark ``f`` as arithmetic both engines run: keep its body straight arithmetic (see above)."""
     KERNELS.append(f)
     return f
 
 
 def compiled_as(loop: Callable[..., Any]) -> Callable[[F], F]:
-    """Give a vectorised primitive the explicit loop numba compiles in its place."""
+    """Give a vectorised primitive the explicit loop in the order the C helpers sum (the
+    primitives' test holds the two equal)."""
 
     def mark(f: F) -> F:
         COMPILED_AS[f] = loop
@@ -163,6 +166,49 @@ def _fill_loop(value: float, out: Any) -> None:
 def fill_into(value: float, out: Any) -> None:
     """out[:] = value."""
     out.fill(value)
+
+
+# -- elementwise choices: NumPy on numbers; on recorded values (codegen.tape) each entry's own
+# method, so a law written with them is taped into C conditional expressions ---------------
+
+
+def _recorded(*xs: Any) -> bool:
+    return any(np.asarray(x).dtype == object for x in xs)
+
+
+def _each(method: str, x: Any, *args: Any) -> Any:
+    """``x.method(*args)`` entry by entry (a number's entry by NumPy's function of that name)."""
+
+    def one(v: Any, *a: Any) -> Any:
+        own = getattr(v, method, None)
+        return own(*a) if own is not None else _NUMPY[method](v, *a)
+
+    return np.frompyfunc(one, 1 + len(args), 1)(x, *args)
+
+
+def sign(x: Any) -> Any:
+    """sgn(x) entry by entry: −1, 0 or 1, NaN for NaN (np.sign)."""
+    return _each("sign", x) if _recorded(x) else np.sign(x)
+
+
+def clip(x: Any, lo: Any, hi: Any) -> Any:
+    """min(max(x, lo), hi) entry by entry, NaN for NaN (np.clip)."""
+    return _each("clip", x, lo, hi) if _recorded(x, lo, hi) else np.clip(x, lo, hi)
+
+
+def isfinite(x: Any) -> Any:
+    """Whether x is neither NaN nor infinite, entry by entry (np.isfinite)."""
+    return _each("isfinite", x) if _recorded(x) else np.isfinite(x)
+
+
+def where(flag: Any, a: Any, b: Any) -> Any:
+    """``a`` where ``flag`` (from :func:`isfinite`), else ``b``, entry by entry (np.where)."""
+    return _each("where", flag, a, b) if _recorded(flag) else np.where(flag, a, b)
+
+
+_NUMPY: dict[str, Callable[..., Any]] = {
+    "sign": np.sign, "clip": np.clip, "isfinite": np.isfinite, "where": np.where,
+}  # fmt: skip
 
 
 def components(x: Any) -> Any:

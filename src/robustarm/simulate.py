@@ -226,7 +226,7 @@ def _exported_controller(controller: Controller) -> Controller:
     from robustarm.fast import packing
 
     privileged = getattr(controller, "needs_plant_acceleration", False)
-    if type(controller) not in packing.laws_with_c() or privileged:
+    if packing.law_without_c(controller) is not None or privileged:
         return controller
     from robustarm.fast.controller_lib import CompiledController
     from robustarm.fast.toolchain import CompilerMissingError

@@ -16,6 +16,7 @@ from robustarm import __version__
 from robustarm.cli import main
 from robustarm.config import ConfigError, load_experiment
 from robustarm.config.builders import build
+from robustarm.config.controllers import CONTROLLERS
 from robustarm.experiments import resolve_experiment
 from robustarm.export.check import TOLERANCE, check_library, compile_shared
 from robustarm.export.command import export_library
@@ -113,6 +114,30 @@ def test_every_law_and_family_matches_the_python_controller(case: str, tmp_path:
     assert not result.diverged
     assert result.torque_difference <= TOLERANCE, result.line()
     assert result.state_difference <= 1e-8  # ρ, V, V̇, z, π̂, ... follow the Python state
+
+
+# Every registered law's examples (those export takes: no privileged V̇): a law joins export
+# by its registration alone, its C hand-written or taped from its Python (codegen/laws/traced.py).
+SEED = _experiment("seed_sliding_mode", ())
+REGISTERED = {
+    f"{name}/{i}": controller
+    for name, entry in CONTROLLERS.items()
+    for i, example in enumerate(entry.examples)
+    if not (controller := entry.build(example, SEED.model)).needs_plant_acceleration
+}
+
+
+@needs_cc
+@pytest.mark.parametrize("key", sorted(REGISTERED))
+def test_every_registered_law_exports_and_matches_its_python(key: str, tmp_path: Path) -> None:
+    import dataclasses
+
+    experiment = dataclasses.replace(SEED, controller=REGISTERED[key])
+    lib = export_library(experiment, version=__version__, date="test")
+    result = check_library(lib, experiment, tmp_path, t_final=0.5)
+    assert not result.diverged
+    assert result.torque_difference <= TOLERANCE, result.line()
+    assert result.state_difference <= 1e-8
 
 
 @needs_cc

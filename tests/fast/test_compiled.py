@@ -28,6 +28,7 @@ from robustarm import (
     simulate,
 )
 from robustarm import kernels as ops
+from robustarm.config.controllers import CONTROLLERS
 from robustarm.control import ConstantGain, NonlinearDerivativeGain, NonlinearProportionalGain
 from robustarm.control.pd_plus import PDPlus
 from robustarm.fast import compiled_support
@@ -103,6 +104,21 @@ def test_two_link_compiled_equals_reference(name: str) -> None:
     _same_run(fast, ref)
     auto = simulate(Plant(TwoLinkArm()), controller, seed_reference(), t_final=t_final)
     _same_run(auto, fast, 0.0)  # "auto" took the compiled path
+
+
+REGISTERED = {
+    f"{name}/{i}": entry.build(example, WRONG_ARM)
+    for name, entry in CONTROLLERS.items()
+    for i, example in enumerate(entry.examples)
+}
+
+
+@pytest.mark.parametrize("key", sorted(REGISTERED))
+def test_every_registered_law_runs_compiled_like_the_reference(key: str) -> None:
+    """A law joins the compiled engine by its registration alone (its C hand-written or taped
+    from its Python): the two engines agree over 0.5 s on the seed's arm."""
+    fast, ref = _both(Plant(TwoLinkArm()), REGISTERED[key], seed_reference(), t_final=0.5)
+    _same_run(fast, ref)
 
 
 @pytest.mark.slow

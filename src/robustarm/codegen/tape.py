@@ -31,6 +31,7 @@ class Tape:
 
     def __init__(self) -> None:
         self.lines: list[tuple[str, str, tuple[Var, ...]]] = []
+        self.statements: dict[int, str] = {}  # line -> its C where it is a call, not a value
         self._seen: dict[str, Var] = {}
 
     def record(self, text: str, operands: tuple[Var, ...]) -> Var:
@@ -42,6 +43,35 @@ class Tape:
         self._seen[text] = var
         return var
 
+    def call(self, function: str, args: Sequence[Any], size: int) -> list[Var]:
+        """``function(arg…, out)`` with ``out`` a new array of ``size`` doubles: its entries.
+
+        An argument that is a C array read as it is (``q`` of ``q[0]`` … ``q[n − 1]``) is passed
+        by name, any other is gathered into a local array first. A call recorded twice (the
+        same function of the same values) is recorded once."""
+        names, gathers, operands = [], [], []
+        for k, arg in enumerate(args):
+            values = list(np.ravel(np.asarray(arg, dtype=object)))
+            operands += [v for v in values if isinstance(v, Var)]
+            base = _whole_array(values)
+            if base is None:
+                base = f"a{k}"
+                gathers.append(f"const double {base}[{len(values)}] = "
+                               f"{{{', '.join(_text(v) for v in values)}}};")  # fmt: skip
+            names.append(base)
+        key = f"{function}({', '.join(names)}) | {' '.join(gathers)}"
+        known = self._seen.get(key)
+        if known is not None:
+            return [Var(self, f"{known.name}[{i}]", known.index) for i in range(size)]
+        index = len(self.lines)
+        out = f"t{index}"
+        head = Var(self, out, index)
+        self.lines.append((out, key, tuple(operands)))
+        self._seen[key] = head
+        body = " ".join([*gathers, f"{function}({', '.join([*names, out])});"])
+        self.statements[index] = f"double {out}[{size}];\n{{ {body} }}"
+        return [Var(self, f"{out}[{i}]", index) for i in range(size)]
+
     def inputs(self, array: str, size: int) -> list[Var]:
         """``array[0]`` … ``array[size − 1]`` as values read from the C argument."""
         return [Var(self, f"{array}[{i}]", -1) for i in range(size)]
@@ -52,6 +82,14 @@ def _text(x: Any) -> str:
         return x.name
     literal = c_number(float(x))
     return f"({literal})" if literal.startswith("-") else literal
+
+
+def _whole_array(values: list[Any]) -> str | None:
+    """``a`` where ``values`` are ``a[0]`` … ``a[m − 1]`` read from a C argument, else None."""
+    if not values or not all(isinstance(v, Var) and v.index < 0 for v in values):
+        return None
+    base = values[0].name.partition("[")[0]
+    return base if all(v.name == f"{base}[{i}]" for i, v in enumerate(values)) else None
 
 
 def _is(x: Any, value: float) -> bool:
@@ -72,18 +110,28 @@ class Var:
         return self.tape.record(f"{_text(a)} {symbol} {_text(b)}", operands)
 
     def __add__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         return self if _is(other, 0.0) else self._op("+", other)
 
     def __radd__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         return self if _is(other, 0.0) else self._op("+", other, reverse=True)
 
     def __sub__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         return self if _is(other, 0.0) else self._op("-", other)
 
     def __rsub__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         return -self if _is(other, 0.0) else self._op("-", other, reverse=True)
 
     def __mul__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         if _is(other, 0.0):
             return 0.0
         if _is(other, 1.0):
@@ -91,6 +139,8 @@ class Var:
         return -self if _is(other, -1.0) else self._op("*", other)
 
     def __rmul__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         if _is(other, 0.0):
             return 0.0
         if _is(other, 1.0):
@@ -98,9 +148,13 @@ class Var:
         return -self if _is(other, -1.0) else self._op("*", other, reverse=True)
 
     def __truediv__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         return self if _is(other, 1.0) else self._op("/", other)
 
     def __rtruediv__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
         return self._op("/", other, reverse=True)
 
     def __neg__(self) -> Var:
@@ -115,14 +169,57 @@ class Var:
     def sin(self) -> Var:
         return self.tape.record(f"sin({self.name})", (self,))
 
+    def sqrt(self) -> Var:  # np.sqrt
+        return self.tape.record(f"sqrt({self.name})", (self,))
+
+    def exp(self) -> Var:
+        return self.tape.record(f"exp({self.name})", (self,))
+
+    def tanh(self) -> Var:
+        return self.tape.record(f"tanh({self.name})", (self,))
+
+    def __abs__(self) -> Var:  # np.abs
+        return self.tape.record(f"fabs({self.name})", (self,))
+
+    def __pow__(self, other: Any) -> Any:
+        if isinstance(other, np.ndarray):  # an array's own operator broadcasts
+            return NotImplemented
+        return self.tape.record(f"pow({self.name}, {_text(other)})", _vars(self, other))
+
+    # kernels.sign, clip, isfinite and where call these on recorded values (a branch becomes
+    # a C conditional expression, with the NaN behaviour of NumPy's functions)
+    def sign(self) -> Var:
+        x = self.name
+        return self.tape.record(f"({x} > 0.0 ? 1.0 : ({x} < 0.0 ? -1.0 : {x}))", (self,))
+
+    def clip(self, lo: Any, hi: Any) -> Var:
+        x, a, b = self.name, _text(lo), _text(hi)
+        return self.tape.record(f"({x} < {a} ? {a} : ({x} > {b} ? {b} : {x}))",
+                                _vars(self, lo, hi))  # fmt: skip
+
+    def isfinite(self) -> Var:
+        return self.tape.record(f"(isfinite({self.name}) ? 1.0 : 0.0)", (self,))
+
+    def where(self, a: Any, b: Any) -> Var:
+        """``a`` where this flag is set (non-zero), else ``b``."""
+        return self.tape.record(f"({self.name} != 0.0 ? {_text(a)} : {_text(b)})",
+                                _vars(self, a, b))  # fmt: skip
+
     def __bool__(self) -> bool:
         raise TypeError("a kernel branched on a joint variable: it cannot be taped")
+
+
+def _vars(*xs: Any) -> tuple[Var, ...]:
+    return tuple(x for x in xs if isinstance(x, Var))
 
 
 def straight_line(
     tape: Tape, outputs: Sequence[tuple[str, Any]], *, indent: str = "    "
 ) -> list[str]:
-    """The live statements of ``tape`` (those the outputs need) and the output assignments."""
+    """The live statements of ``tape`` (those the outputs need) and the output assignments.
+
+    An output that is an input read as it is, where that input is also a target (a state
+    field moved to another), is copied first, so no assignment reads what another wrote."""
     live: set[int] = set()
     stack = [x.index for _, x in outputs if isinstance(x, Var) and x.index >= 0]
     while stack:
@@ -131,9 +228,21 @@ def straight_line(
             continue
         live.add(k)
         stack += [v.index for v in tape.lines[k][2] if v.index >= 0]
-    lines = [f"{indent}const double {name} = {text};"
-             for k, (name, text, _) in enumerate(tape.lines) if k in live]  # fmt: skip
-    lines += [f"{indent}{target} = {_text(x)};" for target, x in outputs]
+    lines = []
+    for k, (name, text, _) in enumerate(tape.lines):
+        if k in live:
+            statement = tape.statements.get(k, f"const double {name} = {text};")
+            lines += [f"{indent}{line}" for line in statement.split("\n")]
+    targets = {target for target, _ in outputs}
+    values = []
+    for k, (_, x) in enumerate(outputs):
+        if isinstance(x, Var) and x.index < 0 and x.name in targets:
+            lines.append(f"{indent}const double copy{k} = {x.name};")
+            values.append(f"copy{k}")
+        else:
+            values.append(_text(x))
+    pairs = zip(outputs, values, strict=True)
+    lines += [f"{indent}{target} = {value};" for (target, _), value in pairs]
     return lines
 
 

@@ -33,6 +33,7 @@ from robustarm.control.rho import AdaptiveRho, BoundRho, FixedRho, RhoLaw
 from robustarm.control.robust import RobustInverseDynamics
 from robustarm.control.sliding_mode import SlidingMode
 from robustarm.control.slotine_li import SlotineLi
+from robustarm.control.super_twisting import SuperTwisting
 from robustarm.models.base import Model
 
 Matrix = tuple[float, ...] | tuple[tuple[float, ...], ...]  # (n,) a diagonal, or (n, n)
@@ -260,6 +261,21 @@ def _sliding_mode(c: SlidingModeConfig, model: Model) -> Controller:
 
 
 @dataclass(frozen=True)
+class SuperTwistingConfig:
+    """Super-twisting sliding mode (continuous, no boundary layer): s = q̃̇ + Λq̃,
+    u = B̂q̈_r + Ĉq̇_r + ĝ + k₁|s|^½ sgn(s) + v, v̇ = k₂ sgn(s)."""
+
+    type: Literal["super_twisting"]
+    Lambda: tuple[float, ...]  # (n,) Λ of s = q̃̇ + Λq̃ [1/s]
+    k1: tuple[float, ...]  # (n,) gains on |s|^½ sgn(s) [N·m·(s/rad)^½]
+    k2: tuple[float, ...]  # (n,) gains of v̇ = k₂ sgn(s) [N·m/s]
+
+
+def _super_twisting(c: SuperTwistingConfig, model: Model) -> Controller:
+    return SuperTwisting(model, np.asarray(c.Lambda), np.asarray(c.k1), np.asarray(c.k2))
+
+
+@dataclass(frozen=True)
 class SlotineLiConfig:
     """Slotine–Li adaptive control with the model's regressor; Gamma : one gain per parameter;
     torque_limit : the drives' limits [N·m] it knows, for anti-windup (default none)."""
@@ -358,6 +374,13 @@ CONTROLLERS: dict[str, ControllerEntry] = {
                 ),
             ),
             "sliding mode with a saturation layer (a baseline)",
+        ),
+        ControllerEntry(
+            "super_twisting",
+            SuperTwistingConfig,
+            _super_twisting,
+            (SuperTwistingConfig("super_twisting", (10.0, 10.0), (60.0, 25.0), (600.0, 250.0)),),
+            "super-twisting sliding mode, continuous, no boundary layer (a baseline)",
         ),
         ControllerEntry(
             "slotine_li",

@@ -39,9 +39,11 @@ Checklists (docs/design.md has the same, with the reasons)
    without being told (shapes, finiteness, determinism, frozen state, replay from a logged
    state, the table's round trip through a file).
 
-A new law runs in the reference engine (``engine="auto"`` falls back by itself); its compiled
-form is its C emitter in ``codegen/laws/`` (the same text ``export`` writes), registered in
-``EMITTERS`` of ``codegen/laws/__init__.py``, which is also the compiled engine's list.
+A law written as straight arithmetic (``@``, NumPy functions, and
+:func:`robustarm.kernels.sign`, ``clip``, ``isfinite``, ``where`` for choices) runs compiled and
+exports with nothing more: its C is taped from its Python (``codegen/laws/traced.py``). One that
+branches on a measured value runs in the reference engine (``engine="auto"`` falls back by
+itself) unless it has a hand-written emitter in ``codegen/laws/`` (``EMITTERS``).
 
 **A model family**: ``models/<family>/`` with an ``__init__.py`` that names its public API; a
 class that follows :class:`~robustarm.models.base.Model` (C in the Christoffel form, parameters a

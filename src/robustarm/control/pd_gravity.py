@@ -39,7 +39,7 @@ class PDGravity:
         return False
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> PDGravityState:
-        return PDGravityState(g_hat=np.asarray(self.model.gravity(q0), dtype=float))
+        return PDGravityState(g_hat=np.asarray(self.model.gravity(q0)))
 
     def __call__(
         self,
@@ -51,6 +51,6 @@ class PDGravity:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, PDGravityState]:
-        g_hat = np.asarray(self.model.gravity(q), dtype=float)
+        g_hat = np.asarray(self.model.gravity(q))
         tau = self.Kp @ (ref.q - q) + self.Kd @ (ref.dq - dq) + g_hat
         return tau, PDGravityState(g_hat=g_hat)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robustarm.control.base import PlantAcceleration, as_gain_matrix
+from robustarm.kernels import isfinite, where
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -73,8 +74,8 @@ class PIDGravity:
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, PIDGravityState]:
         e, de = ref.q - q, ref.dq - dq
-        dt = t - state.t if np.isfinite(state.t) else 0.0
+        dt = where(isfinite(state.t), t - state.t, 0.0)  # a choice the C tape can print
         integral: Array = state.integral + dt * e
-        g_hat = np.asarray(self.model.gravity(q), dtype=float)
+        g_hat = np.asarray(self.model.gravity(q))
         tau: Array = self.Kp @ e + self.Ki @ integral + self.Kd @ de + g_hat
         return tau, PIDGravityState(integral=integral, t=t)

@@ -4,7 +4,8 @@ s = q̃̇ + Λ q̃ (zero on the sliding surface), q̇_r = q̇_d + Λ q̃, q̈_r 
 u = B̂(q) q̈_r + Ĉ(q, q̇) q̇_r + ĝ(q) + K_D s + k ⊙ sat(s / φ),
 with sat the unit saturation applied per joint (Slotine & Li, *Applied Nonlinear Control*, 1991,
 §7.2 and §9.3). The switching gain k must exceed the model error's effect; φ trades tracking
-precision (the error stays within a layer of width about φ/λ) against chattering.
+precision (the error stays within a layer of width about φ/λ) against chattering. Its C
+(``export``, the compiled loop) is taped from this text (:mod:`robustarm.codegen.laws.traced`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robustarm.control.base import PlantAcceleration, as_gain_matrix
+from robustarm.kernels import clip
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -53,7 +55,7 @@ class SlidingMode:
         object.__setattr__(self, "phi", _positive("phi", self.phi, n))
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> SlidingModeState:
-        return SlidingModeState(s=(ref0.dq - dq0) + self.Lambda * (ref0.q - q0))
+        return SlidingModeState(s=np.zeros(self.model.n))  # each step sets s before reading it
 
     def __call__(
         self,
@@ -70,5 +72,5 @@ class SlidingMode:
         dq_r, ddq_r = ref.dq + self.Lambda * e, ref.ddq + self.Lambda * de
         m = self.model
         u_model = m.mass_matrix(q) @ ddq_r + m.coriolis(q, dq) @ dq_r + m.gravity(q)
-        tau = u_model + self.Kd @ s + self.k * np.clip(s / self.phi, -1.0, 1.0)
+        tau = u_model + self.Kd @ s + self.k * clip(s / self.phi, -1.0, 1.0)
         return tau, SlidingModeState(s=s)

@@ -77,11 +77,11 @@ def pack_model(model: Any) -> PackedModel | str:
     return PackedModel(type(model), np.ascontiguousarray(theta, dtype=float), fv, fs)
 
 
-def laws_with_c() -> tuple[type, ...]:
-    """The laws with a C emitter (exact types: a subclass may change the arithmetic)."""
-    from robustarm.codegen.laws import EMITTERS
+def law_without_c(controller: Controller) -> str | None:
+    """Why ``controller``'s law has no C (hand-written or taped from its Python), or None."""
+    from robustarm.codegen.laws import no_c
 
-    return tuple(EMITTERS)
+    return no_c(controller)
 
 
 @dataclass(frozen=True)
@@ -107,8 +107,9 @@ def _no_compiler() -> str | None:
 def _controller(controller: Controller, n: int) -> PackedModel | str:
     """The controller's packed model where its law has C and its model fits n joints, else why
     not (for both the compiled loop's plants: robustarm's and MuJoCo's)."""
-    if type(controller) not in laws_with_c():
-        return f"no compiled form of the controller {type(controller).__name__}"
+    missing = law_without_c(controller)
+    if missing is not None:
+        return missing
     packed = pack_model(getattr(controller, "model", None))
     if isinstance(packed, str):
         return f"the controller's model: {packed}"

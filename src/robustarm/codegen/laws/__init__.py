@@ -1,4 +1,5 @@
-"""One C emitter per control law; :func:`law_code` picks the controller's."""
+"""Each control law's C: taped from the law's Python (:mod:`.traced`), or, for the laws whose
+Python is not straight arithmetic, a hand-written emitter; :func:`law_code` picks."""
 
 from __future__ import annotations
 
@@ -7,32 +8,27 @@ from typing import Any
 
 from robustarm.codegen.laws.common import HELPERS, LawCode, Signal
 from robustarm.codegen.laws.computed_torque import computed_torque_code
-from robustarm.codegen.laws.pd import pd_gravity_code, pd_plus_code, pid_gravity_code
+from robustarm.codegen.laws.pd import pd_plus_code
 from robustarm.codegen.laws.robust import refuse_privileged, robust_code
-from robustarm.codegen.laws.sliding import sliding_mode_code, slotine_li_code
+from robustarm.codegen.laws.sliding import slotine_li_code
+from robustarm.codegen.laws.traced import traced_code
 from robustarm.control import (
     ComputedTorque,
-    PDGravity,
     PDPlus,
     RobustInverseDynamics,
-    SlidingMode,
     SlotineLi,
 )
-from robustarm.control.pid import PIDGravity
 from robustarm.resources import ConfigError
 
-__all__ = ["EMITTERS", "HELPERS", "LawCode", "Signal", "law_code", "refuse_privileged"]
+__all__ = ["EMITTERS", "HELPERS", "LawCode", "Signal", "law_code", "no_c", "refuse_privileged"]
 
 
-# Each law's C emitter, by the law's class: the one list of what export writes and the compiled
-# engine runs (robustarm.fast.packing reads it). A new law's emitter joins it here.
+# The hand-written emitters, by the law's class. Every other law is taped from its Python
+# (traced_code): a new law written as straight arithmetic needs no line here.
 EMITTERS: dict[type, Callable[[Any, int, bool], LawCode]] = {
     RobustInverseDynamics: lambda c, p, simulated: robust_code(c, simulated=simulated),
     ComputedTorque: lambda c, p, simulated: computed_torque_code(c),
-    PDGravity: lambda c, p, simulated: pd_gravity_code(c),
-    PIDGravity: lambda c, p, simulated: pid_gravity_code(c),
     PDPlus: lambda c, p, simulated: pd_plus_code(c),
-    SlidingMode: lambda c, p, simulated: sliding_mode_code(c),
     SlotineLi: lambda c, p, simulated: slotine_li_code(c, p),
 }
 
@@ -52,4 +48,18 @@ def law_code(controller: Any, regressor_size: int = 0, *, simulated: bool = Fals
     for law, emit in EMITTERS.items():  # a subclass exports as its law (export's rule)
         if isinstance(controller, law):
             return emit(controller, regressor_size, simulated)
-    raise ConfigError(f"controller: a {type(controller).__name__} cannot be exported")
+    return traced_code(controller)
+
+
+def no_c(controller: Any) -> str | None:
+    """Why the compiled loop has no C of ``controller``'s law (exact types: a subclass of a
+    hand-emitted law may change the arithmetic), or None."""
+    if type(controller) in EMITTERS:
+        return None
+    if any(isinstance(controller, law) for law in EMITTERS):
+        return f"no compiled form of the controller {type(controller).__name__}"
+    try:
+        traced_code(controller)
+    except ConfigError as stopped:
+        return str(stopped)
+    return None

@@ -1,5 +1,6 @@
-"""The PD family in C: PD with gravity, PID with gravity (control/pd_gravity.py, pid.py) and
-PD+ with its gain objects (eq. 3.45–3.53, 3.98–3.99; control/pd_plus.py, gains.py)."""
+"""PD+ with its gain objects in C (eq. 3.45–3.53, 3.98–3.99; control/pd_plus.py, gains.py),
+written by hand: the gains are objects whose kernels fill float arrays, which the tape does not
+take. PD and PID with gravity are taped from their Python (codegen/laws/traced.py)."""
 
 from __future__ import annotations
 
@@ -13,76 +14,8 @@ from robustarm.codegen.laws.common import (
     describe,
 )
 from robustarm.control.gains import ConstantGain, NonlinearDerivativeGain, NonlinearProportionalGain
-from robustarm.control.pd_gravity import PDGravity
 from robustarm.control.pd_plus import PDPlus
-from robustarm.control.pid import PIDGravity
 from robustarm.resources import ConfigError
-
-
-def pd_gravity_code(controller: PDGravity) -> LawCode:
-    """u = K_P q̃ + K_D q̃̇ + ĝ(q), summed as ``Kp @ e + Kd @ de + g_hat``."""
-    n = controller.model.n
-    return LawCode(
-        title="PD with gravity compensation",
-        equations="u = K_P q̃ + K_D q̃̇ + ĝ(q)",
-        constants=(constant("KP", controller.Kp), constant("KD", controller.Kd)),
-        state=(f"double g_hat[{n}];  /* ĝ(q) [N·m] */",),
-        signals=(Signal("g_hat", n, "ĝ(q)"),),
-        init=("    (void)dq0;", "    model_gravity(q0, s->g_hat);"),
-        step=(
-            "    double e[N], de[N], a[N], b[N];",
-            "    int i;",
-            "    (void)t;",
-            "    (void)ddq_d;",
-            "    (void)dq;",
-            *TRACKING_ERRORS,
-            "    model_gravity(q, s->g_hat);",
-            "    matvec(N, N, KP, e, a);",
-            "    matvec(N, N, KD, de, b);",
-            "    for (i = 0; i < N; ++i) tau[i] = (a[i] + b[i]) + s->g_hat[i];",
-        ),
-        helpers=("matvec",),
-        parameters=(("Kp", describe(controller.Kp)), ("Kd", describe(controller.Kd))),
-    )
-
-
-def pid_gravity_code(controller: PIDGravity) -> LawCode:
-    """z_k = z_{k−1} + (t_k − t_{k−1}) q̃_k; u = K_P q̃ + K_I z + K_D q̃̇ + ĝ(q)."""
-    n = controller.model.n
-    return LawCode(
-        title="PID with gravity compensation",
-        equations="u = K_P q̃ + K_I ∫q̃ dt + K_D q̃̇ + ĝ(q)",
-        constants=tuple(constant(k.upper(), getattr(controller, k)) for k in ("Kp", "Ki", "Kd")),
-        state=(
-            "double t_prev;  /* time of the previous sample [s] (NAN before the first) */",
-            f"double integral[{n}];  /* ∫q̃ dt [rad·s] */",
-        ),
-        signals=(Signal("integral", n, "∫q̃ dt"),),
-        init=(
-            "    int i;",
-            "    (void)q0;",
-            "    (void)dq0;",
-            "    s->t_prev = NAN;",
-            "    for (i = 0; i < N; ++i) s->integral[i] = 0.0;",
-        ),
-        step=(
-            "    double e[N], de[N], g[N], a[N], b[N], c[N], dt;",
-            "    int i;",
-            "    (void)ddq_d;",
-            "    (void)dq;",
-            *TRACKING_ERRORS,
-            "    dt = isfinite(s->t_prev) ? t - s->t_prev : 0.0;",
-            "    for (i = 0; i < N; ++i) s->integral[i] = s->integral[i] + dt * e[i];",
-            "    model_gravity(q, g);",
-            "    matvec(N, N, KP, e, a);",
-            "    matvec(N, N, KI, s->integral, b);",
-            "    matvec(N, N, KD, de, c);",
-            "    for (i = 0; i < N; ++i) tau[i] = ((a[i] + b[i]) + c[i]) + g[i];",
-            "    s->t_prev = t;",
-        ),
-        helpers=("matvec",),
-        parameters=tuple((k, describe(getattr(controller, k))) for k in ("Kp", "Ki", "Kd")),
-    )
 
 
 def _gain(name: str, gain: object) -> tuple[list[str], list[str], list[tuple[str, str]]]:

@@ -1,6 +1,8 @@
-"""Sliding mode (control/sliding_mode.py) and Slotine–Li (control/slotine_li.py) in C.
+"""Slotine–Li (control/slotine_li.py) in C, written by hand: its anti-windup is a Python branch
+on the torque, and the tape has no call of the model's regressor yet (sliding mode, which
+shares its s, is taped from its Python: codegen/laws/traced.py).
 
-Both use s = q̃̇ + Λ q̃, q̇_r = q̇_d + Λ q̃, q̈_r = q̈_d + Λ q̃̇. Slotine–Li's π̂ is state,
+s = q̃̇ + Λ q̃, q̇_r = q̇_d + Λ q̃, q̈_r = q̈_d + Λ q̃̇. Slotine–Li's π̂ is state,
 integrated by explicit Euler, π̂_k = π̂_{k−1} + (t_k − t_{k−1}) Γ Yᵀ s, and held while the
 torque exceeds the drives' limits (anti-windup); its split regressor Y(q, q̇, q̇_r, q̈_r) is
 polarised from the model's Y(q, q̇, q̈) exactly as :func:`~robustarm.control.slotine_li.
@@ -11,8 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robustarm.codegen.laws.common import LawCode, Signal, constant, describe, zeroed_init
-from robustarm.control.sliding_mode import SlidingMode
+from robustarm.codegen.laws.common import LawCode, Signal, constant, describe
 from robustarm.control.slotine_li import SlotineLi
 
 _REFERENCE = (
@@ -23,40 +24,6 @@ _REFERENCE = (
     "        ddq_r[i] = ddq_d[i] + LAMBDA[i] * de;",
     "    }",
 )
-
-
-def sliding_mode_code(controller: SlidingMode) -> LawCode:
-    """u = B̂ q̈_r + Ĉ q̇_r + ĝ + K_D s + k ⊙ sat(s/φ)."""
-    n = controller.model.n
-    names = ("Lambda", "Kd", "k", "phi")
-    return LawCode(
-        title="sliding mode with a saturation layer",
-        equations="Slotine & Li (1991) §7.2, §9.3",
-        constants=tuple(constant(k.upper(), getattr(controller, k)) for k in names),
-        state=(f"double s[{n}];  /* s = q̃̇ + Λ q̃ [rad/s] */",),
-        signals=(Signal("s", n, "s"),),
-        init=zeroed_init("s"),
-        step=(
-            "    double dq_r[N], ddq_r[N], B[N * N], C[N * N], g[N], a[N], b[N], kds[N];",
-            "    int i;",
-            "    (void)t;",
-            *_REFERENCE,
-            "    model_mass(q, B);",
-            "    model_coriolis(q, dq, C);",
-            "    model_gravity(q, g);",
-            "    matvec(N, N, B, ddq_r, a);",
-            "    matvec(N, N, C, dq_r, b);",
-            "    matvec(N, N, KD, s->s, kds);",
-            "    for (i = 0; i < N; ++i) {",
-            "        double x = s->s[i] / PHI[i];",
-            "        x = x > -1.0 ? x : -1.0;",
-            "        x = x < 1.0 ? x : 1.0;",
-            "        tau[i] = (((a[i] + b[i]) + g[i]) + kds[i]) + K[i] * x;",
-            "    }",
-        ),
-        helpers=("matvec",),
-        parameters=tuple((k, describe(getattr(controller, k))) for k in names),
-    )
 
 
 def slotine_li_code(controller: SlotineLi, p: int) -> LawCode:
