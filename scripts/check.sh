@@ -26,21 +26,39 @@ fi
 .venv/bin/python -m compileall -q src >/dev/null
 LINTED="src tests examples benchmarks scripts"
 echo "== ruff (at ${SECONDS} s)" && .venv/bin/ruff check $LINTED && .venv/bin/ruff format --check $LINTED
-echo "== mypy (at ${SECONDS} s)" && .venv/bin/mypy
+# mypy (one core, ~40 s from a clean clone) checks beside the tests, which keep both cores busy
+# only part of the time; its report is printed after theirs.
+logs="$(mktemp -d)"
+.venv/bin/mypy >"$logs/mypy.txt" 2>&1 &
+mypy=$!
+trap 'kill "$mypy" 2>/dev/null || true' EXIT
 echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
-# Two workers, a test file each at a time (module fixtures are not built twice): the numba
-# compiles and the campaigns' worker processes keep both cores busy (--dist worksteal measured far
-# slower: module fixtures built twice, the same loops compiled by both workers). The slowest
-# tests are listed, for whoever sizes CI next.
-echo "== pytest (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile --durations=15
-# The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above), and
-# beside them the documentation site, where broken links, missing references and failing
-# figures fail the build. Each is one process: side by side they take the longer one's time.
-echo "== notebooks and docs, side by side (at ${SECONDS} s)"
-.venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks &
-notebooks=$!
-trap 'kill "$notebooks" 2>/dev/null || true' EXIT  # a failing site build stops the notebooks too
-MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q
-wait "$notebooks"
+# Two workers, a test file each at a time (module fixtures are not built twice; --dist worksteal
+# measured slower: module fixtures built twice, the same loops compiled by both workers). The
+# slowest tests are listed, for whoever sizes CI next.
+echo "== pytest, mypy beside it (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile --durations=15
+echo "== mypy (at ${SECONDS} s)"
+if ! wait "$mypy"; then cat "$logs/mypy.txt"; exit 1; fi
+cat "$logs/mypy.txt"
 trap - EXIT
+# The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above), the
+# benchmark suite in its quick form (so it cannot rot; it asserts no time), and the
+# documentation site, where broken links, missing references and failing figures fail the build:
+# three processes side by side, each report printed whole when all are done.
+echo "== notebooks, bench --quick and docs, side by side (at ${SECONDS} s)"
+.venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks >"$logs/notebooks.txt" 2>&1 &
+notebooks=$!
+.venv/bin/robustarm bench --quick >"$logs/bench.txt" 2>&1 &
+bench=$!
+trap 'kill "$notebooks" "$bench" 2>/dev/null || true' EXIT  # one failing stops the others
+site=0
+MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q || site=$?
+failed=0
+wait "$notebooks" || failed=1
+echo "-- notebooks" && cat "$logs/notebooks.txt"
+wait "$bench" || failed=1
+echo "-- bench --quick" && tail -n 3 "$logs/bench.txt"
+trap - EXIT
+if [ "$failed" != 0 ]; then cat "$logs/bench.txt"; exit 1; fi
+if [ "$site" != 0 ]; then echo "mkdocs build failed"; exit 1; fi
 echo "== done in ${SECONDS} s"
