@@ -302,3 +302,49 @@ def test_sampled_references_are_shared_read_only_and_exact() -> None:
     r = simulate(Plant(TwoLinkArm()), ComputedTorque(TwoLinkArm(), [49, 68], [15, 28]),
                  trajectory, t_final=2.0, engine="compiled")  # fmt: skip
     np.testing.assert_array_equal(r.q_ref, own.q)
+
+
+def test_a_laws_loop_is_keyed_by_its_code(tmp_path, monkeypatch) -> None:
+    """A law's C is taped from its Python: an edit of the law's file names another loop (no
+    stale machine code), the same file the same loop."""
+    import importlib
+    import sys
+
+    from robustarm.fast import loop
+
+    law = """
+from dataclasses import dataclass, field
+import numpy as np
+
+@dataclass(frozen=True)
+class State:
+    e: object
+
+@dataclass(frozen=True)
+class Law:
+    model: object
+    k: object
+    needs_plant_acceleration: bool = field(default=False, init=False)
+
+    def init(self, q0, dq0, ref0):
+        return State(np.zeros(self.model.n))
+
+    def __call__(self, t, q, dq, ref, state, *, plant_acceleration=None):
+        e = ref.q - q
+        return self.k * e + {extra}(ref.dq - dq), State(e)
+"""
+    monkeypatch.syspath_prepend(str(tmp_path))
+    names = []
+    for extra in ("10.0 * ", "10.0 * ", "20.0 * "):
+        (tmp_path / "my_law.py").write_text(law.replace("{extra}", extra), encoding="utf-8")
+        sys.modules.pop("my_law", None)
+        loop._class_source.cache_clear()
+        module = importlib.import_module("my_law")
+        controller = module.Law(WRONG_ARM, np.array([100.0, 50.0]))
+        names.append(loop.description("a plant", controller))
+        run = simulate(Plant(TwoLinkArm()), controller, seed_reference(), t_final=0.05,
+                       engine="compiled")  # fmt: skip
+        ref = simulate(Plant(TwoLinkArm()), controller, seed_reference(), t_final=0.05,
+                       engine="reference")  # fmt: skip
+        _same_run(run, ref)
+    assert names[0] == names[1] != names[2]

@@ -18,8 +18,10 @@ from typing import TYPE_CHECKING, Any, Literal, Protocol, Union
 
 import numpy as np
 
+from robustarm.control.adrc import ADRC
 from robustarm.control.base import Controller
 from robustarm.control.computed_torque import ComputedTorque
+from robustarm.control.disturbance_observer import DisturbanceObserver
 from robustarm.control.gains import (
     ConstantGain,
     Gain,
@@ -276,6 +278,37 @@ def _super_twisting(c: SuperTwistingConfig, model: Model) -> Controller:
 
 
 @dataclass(frozen=True)
+class DisturbanceObserverConfig:
+    """Computed torque with a momentum-based disturbance observer: u = B̂ y + n̂ − r,
+    y = q̈_d + K_D q̃̇ + K_P q̃, ṙ = K_O (τ_δ − r) from q and q̇ alone."""
+
+    type: Literal["disturbance_observer"]
+    Kp: Matrix  # K_P [1/s²]: a diagonal (n,) or a matrix (n, n)
+    Kd: Matrix  # K_D [1/s]
+    K_O: tuple[float, ...]  # (n,) the observer's bandwidths [1/s]
+
+
+def _disturbance_observer(c: DisturbanceObserverConfig, model: Model) -> Controller:
+    return DisturbanceObserver(model, np.asarray(c.Kp), np.asarray(c.Kd), np.asarray(c.K_O))
+
+
+@dataclass(frozen=True)
+class ADRCConfig:
+    """Active disturbance rejection control: a linear extended state observer per joint
+    (bandwidth omega_o), a PD on its estimates (bandwidth omega_c), input gains b0."""
+
+    type: Literal["adrc"]
+    omega_c: tuple[float, ...]  # (n,) controller bandwidths ω_c [rad/s]: k_p = ω_c², k_d = 2ω_c
+    omega_o: tuple[float, ...]  # (n,) observer bandwidths ω_o [rad/s] (≈ 3–10 ω_c)
+    b0: tuple[float, ...] = ()  # (n,) input gains [1/(kg·m²)]; default 1 / diag(B̂(0))
+
+
+def _adrc(c: ADRCConfig, model: Model) -> Controller:
+    return ADRC(model, np.asarray(c.omega_c), np.asarray(c.omega_o),
+                np.asarray(c.b0) if c.b0 else None)  # fmt: skip
+
+
+@dataclass(frozen=True)
 class SlotineLiConfig:
     """Slotine–Li adaptive control with the model's regressor; Gamma : one gain per parameter;
     torque_limit : the drives' limits [N·m] it knows, for anti-windup (default none)."""
@@ -381,6 +414,25 @@ CONTROLLERS: dict[str, ControllerEntry] = {
             _super_twisting,
             (SuperTwistingConfig("super_twisting", (10.0, 10.0), (60.0, 25.0), (600.0, 250.0)),),
             "super-twisting sliding mode, continuous, no boundary layer (a baseline)",
+        ),
+        ControllerEntry(
+            "disturbance_observer",
+            DisturbanceObserverConfig,
+            _disturbance_observer,
+            (
+                DisturbanceObserverConfig(
+                    "disturbance_observer", (49.0, 68.0), (15.0, 28.0), (50.0, 50.0)
+                ),
+            ),
+            "computed torque with a momentum-based disturbance observer (a baseline)",
+        ),
+        ControllerEntry(
+            "adrc",
+            ADRCConfig,
+            _adrc,
+            (ADRCConfig("adrc", (8.0, 8.0), (40.0, 40.0)),),
+            "active disturbance rejection control, an extended state observer per joint "
+            "(a baseline)",
         ),
         ControllerEntry(
             "slotine_li",

@@ -125,11 +125,12 @@ class CompiledLoop:
 
 def _generator_files() -> list[Path]:
     """The sources whose text makes the C: the generator, the loop, the models' kernels."""
-    from robustarm import kernels, metrics, options
+    from robustarm import control, kernels, metrics, options
     from robustarm.models import closed_form
     from robustarm.models.tree import recursions
 
-    roots = [codegen, closed_form, recursions]
+    # control/: the laws' C is taped from their Python (and the helpers they call)
+    roots = [codegen, closed_form, recursions, control]
     files = [Path(inspect.getsourcefile(m) or "").parent for m in roots]
     paths = [p for folder in files for p in sorted(folder.rglob("*.py"))]
     from robustarm.fast import conditions
@@ -148,6 +149,19 @@ def _generator_stamp() -> str:
             digest.update(path.name.encode() + path.read_bytes())
         _GENERATOR.append(digest.hexdigest())
     return _GENERATOR[0]
+
+
+@functools.cache
+def _class_source(cls: type) -> bytes:
+    """A hash of the file that defines ``cls`` (ValueError where there is none: a class made
+    at the prompt is described by its generated text instead)."""
+    try:
+        path = inspect.getsourcefile(cls)
+    except TypeError:
+        path = None
+    if path is None or not Path(path).is_file():
+        raise ValueError(f"{cls.__qualname__} has no source file")
+    return hashlib.sha256(Path(path).read_bytes()).digest()
 
 
 def _describe(obj: Any, out: list[bytes], depth: int = 0) -> None:
@@ -178,6 +192,7 @@ def _describe(obj: Any, out: list[bytes], depth: int = 0) -> None:
         _describe((packed, obj.joint_friction, tuple(obj.joint_names)), out, depth + 1)
     elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out.append(type(obj).__qualname__.encode())
+        out.append(_class_source(type(obj)))  # a law's C is taped from its class's code
         for f in dataclasses.fields(obj):
             if f.init:
                 _describe(getattr(obj, f.name), out, depth + 1)

@@ -62,8 +62,10 @@ class Disturbance:
         check_sizes(self, _LISTS, n)
 
     def __call__(self, t: float) -> Array:
-        """τ_d(t) : (n,) [N·m] (a float 0.0 when every list is empty)."""
-        tau: Array | float = 0.0
+        """τ_d(t) : (n,) [N·m] (a float 0.0 when every list is empty); (n,) zeros before a step
+        that is the only term, so the logged series keeps its shape."""
+        sizes = [len(getattr(self, name)) for name in _LISTS if getattr(self, name)]
+        tau: Array | float = np.zeros(sizes[0]) if sizes else 0.0
         if self.constant:
             tau = tau + np.asarray(self.constant)
         if self.amplitude:
