@@ -94,7 +94,7 @@ class ADRC:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, ADRCState]:
-        w_o, w_c, b0 = self.omega_o, self.omega_c, self.b0
+        w_o, w_c, b0 = self.omega_o, self.omega_c, np.asarray(self.b0)  # set by __post_init__
         dt = where(isfinite(state.t), t - state.t, 0.0)
         eps = state.z1 - q
         z1 = state.z1 + dt * (state.z2 - (3.0 * w_o) * eps)
