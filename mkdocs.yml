@@ -89,6 +89,7 @@ nav:
       - Rigid-body trees and the SCARA: trees.md
       - Identification: identification.md
       - Tuning a controller: tuning.md
+      - A league of controllers: league.md
       - Exporting a controller: export.md
       - The compiled engine: engine.md
       - Notebooks: notebooks.md

@@ -10,6 +10,7 @@ command                            module
 ``animate``, ``report``            :mod:`robustarm.cli.view`
 ``identify``, ``excite``           :mod:`robustarm.cli.identify`
 ``tune``                           :mod:`robustarm.cli.tune`
+``league``                         :mod:`robustarm.cli.league`
 ``bench``                          :mod:`robustarm.cli.bench`
 ``export``                         :mod:`robustarm.cli.export`
 =================================  ==============================================
@@ -33,7 +34,17 @@ from collections.abc import Sequence
 from typing import Any
 
 from robustarm import __version__
-from robustarm.cli import bench, campaign, experiment, export, identify, study, tune, view
+from robustarm.cli import (
+    bench,
+    campaign,
+    experiment,
+    export,
+    identify,
+    league,
+    study,
+    tune,
+    view,
+)
 from robustarm.resources import InputError
 
 EXIT_BAD_INPUT = 2
@@ -48,6 +59,7 @@ REGISTRATIONS = (
     view.register,
     identify.register,
     tune.register,
+    league.register,
     bench.register,
     export.register,
 )

@@ -152,6 +152,28 @@ def read_toml(path: str | Path, what: str) -> tuple[str, dict[str, Any]]:
         ) from None
 
 
+def overridden_text(text: str, overrides: tuple[str, ...]) -> str:
+    """A file's text with the ``--set`` assignments made on it appended as comments, so that
+    the copy an output folder keeps says how it was made."""
+    if not overrides:
+        return text
+    return (
+        text
+        + "\n# Overridden on the command line:\n"
+        + "".join(f"# --set {assignment}\n" for assignment in overrides)
+    )
+
+
+def read_overridden(path: str | Path, what: str, overrides: tuple[str, ...] = ()
+                    ) -> tuple[str, dict[str, Any]]:  # fmt: skip
+    """:func:`read_toml` with ``KEY=VALUE`` assignments applied to the table (as ``--set``
+    does) and recorded in the text (:func:`overridden_text`)."""
+    text, table = read_toml(path, what)
+    for assignment in overrides:
+        apply_override(table, assignment)
+    return overridden_text(text, overrides), table
+
+
 def load_table(path: str | Path) -> dict[str, Any]:
     """The raw TOML table of an experiment file, with a clear error if unreadable."""
     return read_toml(path, "experiment file")[1]

@@ -147,9 +147,10 @@ def shipped_files(folder: Path) -> dict[str, Path]:
 
 
 def resolve_name(folder: Path, name_or_path: str) -> Path:
-    """A path as given, or the file of that name shipped in ``folder`` when no such file exists."""
+    """A path as given, or the file of that name shipped in ``folder`` when no such file exists
+    (a folder of that name, e.g. the outputs a shipped league's notes make, is not one)."""
     path = Path(name_or_path)
-    if path.exists():
+    if path.exists() and not (path.is_dir() and name_or_path in shipped_files(folder)):
         return path
     stem = path.stem if path.suffix == ".toml" else name_or_path
     return shipped_files(folder).get(stem, path)

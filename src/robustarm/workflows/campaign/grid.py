@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from robustarm.config import ConfigError, load_table, parse_section, to_table
+from robustarm.config import ConfigError, load_table, overridden_text, parse_section, to_table
 from robustarm.config.builders import build
 from robustarm.experiments import bundled_experiments
 from robustarm.resources import check_memory
@@ -245,11 +245,7 @@ def load_campaign(path: str | Path, overrides: Sequence[str] = ()) -> Campaign:
     """
     path = Path(path)
     file = read_campaign_file(path, overrides)
-    source = path.read_text(encoding="utf-8-sig")
-    if overrides:
-        source += "\n# Overridden on the command line:\n" + "".join(
-            f"# --set {assignment}\n" for assignment in overrides
-        )
+    source = overridden_text(path.read_text(encoding="utf-8-sig"), tuple(overrides))
     try:
         return expand(file, source=source)
     except ConfigError as exc:

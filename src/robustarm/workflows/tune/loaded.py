@@ -51,10 +51,19 @@ class Tuning:
         )
 
 
-def load_tuning(path: str | Path, overrides: Sequence[str] = ()) -> Tuning:
-    """Read and check a tuning file; ConfigError says what is wrong and where."""
-    file = read_tuning_file(path, tuple(overrides))
-    where = str(path)
+def load_tuning(
+    path: str | Path, overrides: Sequence[str] = (), *, scored_only: bool = False
+) -> Tuning:
+    """Read and check a tuning file; ConfigError says what is wrong and where (``scored_only``:
+    a design scored as it is, no [[parameters]] needed)."""
+    return check_tuning(read_tuning_file(path, tuple(overrides), scored_only=scored_only),
+                        str(path))  # fmt: skip
+
+
+def check_tuning(file: TuningFile, where: str) -> Tuning:
+    """A tuning file read (:func:`~robustarm.workflows.tune.schema.parse_tuning`), resolved and
+    checked: its campaign expanded, the start and every parameter at both ends of its range
+    built; ConfigError names ``where``."""
     try:
         campaign = expand(file.campaign)
         one = PlantSet(campaign, 0, 1)

@@ -54,7 +54,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from robustarm.config import ConfigError, apply_override, parse_section, read_toml
+from robustarm.config import ConfigError, parse_section, read_overridden
 from robustarm.workflows.campaign.distributions import Distribution
 from robustarm.workflows.campaign.grid import resolve_base
 from robustarm.workflows.campaign.schema import CampaignFile, parse_campaign, read_campaign_file
@@ -100,8 +100,6 @@ class _Settings:
             raise ConfigError(f"seed = {self.seed!r}: expected an integer >= 0")
         if self.timeout is not None and not self.timeout > 0:
             raise ConfigError(f"timeout = {self.timeout!r}: expected a positive time [s]")
-        if not self.parameters:
-            raise ConfigError("parameters: expected at least one [[parameters]] table to tune")
         if not self.objectives:
             raise ConfigError(
                 "objectives: expected at least one [[objectives]] table (metric, statistic)"
@@ -181,8 +179,11 @@ def _borrowed(source: CampaignFile) -> CampaignFile:
                                axes=axes(source.axes), variants=tuple(variants))  # fmt: skip
 
 
-def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> TuningFile:
-    """Read a tuning file's raw TOML table; ConfigError names the key, value and expectation."""
+def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str,
+                 scored_only: bool = False) -> TuningFile:  # fmt: skip
+    """Read a tuning file's raw TOML table; ConfigError names the key, value and expectation.
+
+    scored_only : a design scored as it is, with no [[parameters]] (a league's fixed entry)."""
     allowed = {f.name for f in dataclasses.fields(_Settings)} | set(_RAW_KEYS)
     unknown = sorted(set(table) - allowed)
     if unknown:
@@ -198,6 +199,8 @@ def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> T
             raise ConfigError(f"{key} = {value!r}: expected [[{key}]] tables")
     raw = {k: v for k, v in table.items() if k not in _RAW_KEYS}
     settings: _Settings = parse_section(_Settings, raw)
+    if not settings.parameters and not scored_only:
+        raise ConfigError("parameters: expected at least one [[parameters]] table to tune")
     names = [p.stem() for p in settings.parameters]
     twice_named = sorted({s for s in names if names.count(s) > 1})
     if twice_named:
@@ -261,18 +264,16 @@ def parse_tuning(table: dict[str, Any], *, folder: Path, default_name: str) -> T
     )
 
 
-def read_tuning_file(path: str | Path, overrides: tuple[str, ...] = ()) -> TuningFile:
-    """Read a tuning file (``overrides``: ``KEY=VALUE`` on its table, as ``--set`` does)."""
+def read_tuning_file(
+    path: str | Path, overrides: tuple[str, ...] = (), *, scored_only: bool = False
+) -> TuningFile:
+    """Read a tuning file (``overrides``: ``KEY=VALUE`` on its table, as ``--set`` does;
+    ``scored_only``: no [[parameters]] needed)."""
     path = Path(path)
-    text, table = read_toml(path, "tuning file")
-    for assignment in overrides:
-        apply_override(table, assignment)
-    if overrides:
-        text += "\n# Overridden on the command line:\n" + "".join(
-            f"# --set {a}\n" for a in overrides
-        )
+    text, table = read_overridden(path, "tuning file", overrides)
     try:
-        tuning = parse_tuning(table, folder=path.resolve().parent, default_name=path.stem)
+        tuning = parse_tuning(table, folder=path.resolve().parent, default_name=path.stem,
+                              scored_only=scored_only)  # fmt: skip
     except ConfigError as exc:
         raise ConfigError(f"{path}: {exc}") from None
     return dataclasses.replace(tuning, text=text)

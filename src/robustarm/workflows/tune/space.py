@@ -111,7 +111,9 @@ class FloatParameter:
     value then; e.g. rho_max: no bound, so the high end of its range). times : another dotted
     key; the value written is the tuned value times that key's value in the design (a tuned
     parameter listed before this one) or the base: ``target = "controller.rho.rho_max"``,
-    ``times = "controller.epsilon"`` tunes ρ_max/ε, the largest gain of the boundary layer."""
+    ``times = "controller.epsilon"`` tunes ρ_max/ε, the largest gain of the boundary layer.
+    shared : one value for every joint, written as the list [v, …, v] (a 7-joint law's gains
+    tuned as one number: a small space for a small budget)."""
 
     type: Literal["float"]
     target: str
@@ -122,9 +124,13 @@ class FloatParameter:
     name: str = ""
     default: float | None = None
     times: str = ""
+    shared: bool = False
 
     def __post_init__(self) -> None:
         _range(self.low, self.high, self.log, f"parameter {self.target}")
+        if self.shared and (self.per_joint or self.times):
+            raise ConfigError(f"parameter {self.target}: shared (one value for every joint) "
+                              "goes with neither per_joint nor times")  # fmt: skip
 
     def stem(self) -> str:
         return self.name or self.target.rsplit(".", 1)[-1]
@@ -137,10 +143,17 @@ class FloatParameter:
 
     def overrides(self, params: dict[str, Any], n: int) -> list[Override]:
         values = [params[k] for k in _names(self.stem(), self.per_joint, n)]
+        if self.shared:
+            return [(self.target, values * n)]
         return [(self.target, values if self.per_joint else values[0])]
 
     def start(self, table: dict[str, Any], n: int) -> dict[str, Any] | None:
         value = lookup(table, self.target)
+        if self.shared:
+            entries = _diagonal(value, n) if value is not None else None
+            if not entries or not all(_numbers(v) and v == entries[0] for v in entries):
+                return None  # the start's joints differ: it is no point of this space
+            return {self.stem(): float(entries[0])}
         if value is None and not self.per_joint:
             value = schema_default(table, self.target)
         value = self.default if value is None else value

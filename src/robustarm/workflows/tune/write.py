@@ -45,16 +45,17 @@ def _write(path: Path, text: str) -> None:
     os.replace(partial, path)
 
 
-def best_experiment(tuning: Tuning, params: dict[str, Any]) -> str:
+def best_experiment(tuning: Tuning, params: dict[str, Any], *, notes: str | None = None) -> str:
     """The best design as experiment-file text: the base experiment (with the uncertainty
-    campaign's and the tuning file's replace/set) and the design's overrides."""
+    campaign's and the tuning file's replace/set) and the design's overrides (``notes``: in
+    place of the tuned values' list)."""
     import copy
 
     table = copy.deepcopy(tuning.campaign.points[0].table)
     for key, value in tuning.design(params):
         apply(table, key, value, f"the design's {key}")
     config: ExperimentConfig = parse_experiment(table)
-    notes = f"Tuned by robustarm tune ({tuning.file.name}): " + ", ".join(
+    notes = notes or f"Tuned by robustarm tune ({tuning.file.name}): " + ", ".join(
         f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in params.items()
     )
     config = dataclasses.replace(config, name=f"{tuning.file.name}_best", notes=notes)
