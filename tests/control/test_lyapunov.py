@@ -37,3 +37,24 @@ def test_unstable_gains_are_rejected() -> None:
         lyapunov_matrix(np.diag([-1.0, 1.0]), np.eye(2), np.eye(4))
     with pytest.raises(ValueError, match="positive definite"):
         lyapunov_matrix(np.eye(2), np.eye(2), -np.eye(4))
+
+
+def test_the_kronecker_solve_equals_scipys_bartels_stewart() -> None:
+    """robustarm solves H̃ᵀQ + QH̃ = −P by its Kronecker form (no SciPy import on a run's path):
+    equal to SciPy's solver to 1e-12 over random gains and weights up to 7 joints, with a
+    residual no larger than SciPy's own."""
+    from scipy.linalg import solve_continuous_lyapunov
+
+    from robustarm.control.lyapunov import _solve_continuous_lyapunov, error_system
+
+    rng = np.random.default_rng(0)
+    for n in (1, 2, 4, 7):
+        for _ in range(10):
+            Kp, Kd = np.diag(rng.uniform(1, 3000, n)), np.diag(rng.uniform(0.5, 200, n))
+            A = error_system(Kp, Kd)[0].T
+            P = -np.diag(np.concatenate([rng.uniform(0.3, 1e4, n), np.ones(n)]))
+            ours, theirs = _solve_continuous_lyapunov(A, P), solve_continuous_lyapunov(A, P)
+            np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-12 * np.abs(theirs).max())
+            scale = np.abs(A).max() * np.abs(theirs).max()
+            residual = [np.abs(A @ X + X @ A.T - P).max() / scale for X in (ours, theirs)]
+            assert residual[0] <= max(residual[1], 1e-15)

@@ -8,10 +8,22 @@ from robustarm.types import Array
 
 
 def _solve_continuous_lyapunov(a: Array, q: Array) -> Array:
-    # SciPy is imported when a Q is first solved for, not when the control laws are.
-    from scipy.linalg import solve_continuous_lyapunov
+    """X with A X + X Aᵀ = Q, as ``scipy.linalg.solve_continuous_lyapunov``, by its Kronecker
+    form (A ⊗ I + I ⊗ A) vec X = vec Q and one LU solve (LAPACK's, through NumPy).
 
-    return np.asarray(solve_continuous_lyapunov(a, q))
+    The error systems here are 2n × 2n with n ≤ 7 or so: a 196 × 196 solve at most, well
+    within what an LU takes exactly, and it spares a run SciPy's import (0.25–0.3 s of the first
+    run in a fresh process, where the run itself takes 40 ms). The test holds it to SciPy's
+    Bartels–Stewart to 1e-12. Larger systems go to SciPy."""
+    a, q = np.asarray(a, dtype=float), np.asarray(q, dtype=float)
+    m = a.shape[0]
+    if m > 32:  # a (m², m²) system: SciPy's O(m³) method instead
+        from scipy.linalg import solve_continuous_lyapunov
+
+        return np.asarray(solve_continuous_lyapunov(a, q))
+    eye = np.eye(m)
+    kron = np.kron(a, eye) + np.kron(eye, a)
+    return np.linalg.solve(kron, q.reshape(-1)).reshape(m, m)
 
 
 def error_system(Kp: Array, Kd: Array) -> tuple[Array, Array]:
