@@ -11,7 +11,7 @@ from robustarm.codegen.laws.computed_torque import computed_torque_code
 from robustarm.codegen.laws.pd import pd_plus_code
 from robustarm.codegen.laws.robust import refuse_privileged, robust_code
 from robustarm.codegen.laws.sliding import slotine_li_code
-from robustarm.codegen.laws.traced import traced_code
+from robustarm.codegen.laws.traced import traced_code, traced_key
 from robustarm.control import (
     ComputedTorque,
     PDPlus,
@@ -58,8 +58,19 @@ def no_c(controller: Any) -> str | None:
         return None
     if any(isinstance(controller, law) for law in EMITTERS):
         return f"no compiled form of the controller {type(controller).__name__}"
+    key = traced_key(controller)
+    if key is not None and key in _TAPED:
+        return _TAPED[key]
     try:
         traced_code(controller)
+        reason = None
     except ConfigError as stopped:
-        return str(stopped)
-    return None
+        reason = str(stopped)
+    if key is not None:
+        _TAPED[key] = reason
+    return reason
+
+
+# Whether a law tapes depends on its class and its fields' kinds, not on its numbers (those are
+# recorded values on the tape): once per key, not once per run of a campaign.
+_TAPED: dict[Any, str | None] = {}

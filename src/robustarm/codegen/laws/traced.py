@@ -157,6 +157,26 @@ def _title(controller: Any) -> tuple[str, str]:
     return title, f"taped from {type(controller).__module__}.{type(controller).__name__}"
 
 
+def traced_key(controller: Any) -> Any:
+    """What decides whether ``controller`` tapes, and into which text: its class, its joints
+    and the fields that are baked in as they are (not its float fields, which the tape records);
+    None where a field is not hashable."""
+    if not dataclasses.is_dataclass(controller):
+        return None
+    model = getattr(controller, "model", None)
+    baked = []
+    for f in dataclasses.fields(controller):
+        value = getattr(controller, f.name)
+        if f.name == "model" or _is_number(value):
+            continue
+        try:
+            hash(value)
+        except TypeError:
+            return None
+        baked.append((f.name, value))
+    return (type(controller), getattr(model, "n", None), tuple(baked))
+
+
 def traced_code(controller: Any) -> LawCode:
     """``controller``'s law as C, taped from its ``init`` and ``__call__``; ConfigError (one
     line, naming what stopped the tape) for a law whose Python cannot be taped."""
