@@ -126,3 +126,19 @@ def test_what_urdfdom_says_in_one_generic_line_is_named() -> None:
     heavy = _urdf(GOOD, GOOD).replace('<mass value="2.0"/>', '<mass value="1e300"/>')
     with pytest.raises(RobotDescriptionError, match=r"link 'l1': mass = 1e\+300 kg.*beyond any"):
         from_urdf(heavy)
+
+
+def test_a_joint_that_moves_no_mass_is_a_warning_for_a_start_model_and_refused_to_simulate() -> (
+    None
+):
+    """identify reads its start model with inconsistent="warn": a massless moving leaf (a
+    vendor's empty tool link) makes B(q) singular, which the fit is there to correct; a plant
+    to simulate (the default, "refuse") still gets the one line."""
+    massless = _urdf(GOOD, 'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"').replace(
+        '<mass value="2.0"/>', '<mass value="0"/>'
+    )
+    with pytest.warns(InconsistentInertia, match="joint 'j1' moves no mass or inertia"):
+        model = from_urdf(massless, inconsistent="warn")
+    assert model.n == 1
+    with pytest.raises(RobotDescriptionError, match="joint 'j1' moves no mass or inertia"):
+        from_urdf(massless)

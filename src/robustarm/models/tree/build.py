@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import warnings
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -21,6 +22,7 @@ from robustarm.models.tree.model import PinocchioModel
 from robustarm.models.tree.physics import (
     CheckedUrdf,
     Inconsistent,
+    InconsistentInertia,
     check_mass_matrix,
     check_urdf_source,
 )
@@ -83,9 +85,13 @@ def from_urdf(
     tree.gravity = pin.Motion(np.array(gravity, dtype=float), np.zeros(3))
     try:
         check_mass_matrix(tree)
-        return PinocchioModel(tree, joint_friction or Friction(), tip_frame)
     except RobotDescriptionError as error:
-        raise RobotDescriptionError(f"{origin}: {error}") from None
+        if inconsistent != "warn":
+            raise RobotDescriptionError(f"{origin}: {error}") from None
+        # a start model (identify's) may be as wrong as this: the fit is the answer, and the
+        # fitted model and every plant are checked for a positive definite B(q) themselves
+        warnings.warn(f"{origin}: {error}", InconsistentInertia, stacklevel=2)
+    return PinocchioModel(tree, joint_friction or Friction(), tip_frame)
 
 
 def _joint_model(joint: ChainJoint) -> Any:

@@ -39,7 +39,9 @@ class LogColumns:
     t : the time column; time_unit : "s", "ms", "us", "ns", or "sample" (the column is a sample
     index, t = index / rate); rate : the sample rate [Hz] for "sample"; q, dq, tau : the column
     names of joint i's position [rad or m], velocity and torque [N·m or N], with ``{i}`` for
-    i = 1..n (dq optional in the log: all its columns or none).
+    the joint's number (dq optional in the log: all its columns or none); first_joint : the
+    number the log gives the first joint, 1 (``Position1``…) or 0 (``actual_q_0``…, as UR's
+    RTDE and libfranka name them).
     """
 
     t: str = "t"
@@ -48,8 +50,12 @@ class LogColumns:
     q: str = "q{i}"
     dq: str = "dq{i}"
     tau: str = "tau{i}"
+    first_joint: int = 1
 
     def __post_init__(self) -> None:
+        if self.first_joint not in (0, 1):
+            raise ConfigError(f"log.first_joint = {self.first_joint!r}: expected 1 (the first "
+                              "joint's columns end in 1) or 0")  # fmt: skip
         if self.time_unit not in get_args(TimeUnit):
             raise ConfigError(
                 f"log.time_unit = {self.time_unit!r}: expected one of {get_args(TimeUnit)}"
@@ -68,14 +74,16 @@ class LogColumns:
                 )
 
     def name(self, kind: str, i: int) -> str:
-        """The column of ``kind`` ("q", "dq", "tau") for joint i (1-based)."""
-        return str(getattr(self, kind)).replace("{i}", str(i))
+        """The column of ``kind`` ("q", "dq", "tau") for joint i (1-based, whatever the log's
+        first_joint)."""
+        return str(getattr(self, kind)).replace("{i}", str(i - 1 + self.first_joint))
 
     def joints(self, kind: str, table: dict[str, Array]) -> set[int]:
         """The joint numbers i for which ``table`` has ``kind``'s column."""
         head, _, tail = str(getattr(self, kind)).partition("{i}")
         pattern = re.compile(re.escape(head) + r"(\d+)" + re.escape(tail))
-        return {int(m.group(1)) for name in table if (m := pattern.fullmatch(name))}
+        shift = 1 - self.first_joint
+        return {int(m.group(1)) + shift for name in table if (m := pattern.fullmatch(name))}
 
     def seconds(self, stamps: Array) -> Array:
         """The time column in seconds."""
@@ -106,10 +114,10 @@ def read_columns(path: str | Path) -> LogColumns:
             f"{path}: log.{unknown[0]} is not a key of [log] (expected {', '.join(sorted(known))})"
         )
     for key, value in log.items():
-        wanted = float if key == "rate" else str
+        wanted = float if key == "rate" else int if key == "first_joint" else str
         if key == "rate" and isinstance(value, int) and not isinstance(value, bool):
             log[key] = value = float(value)
-        if not isinstance(value, wanted):
+        if not isinstance(value, wanted) or isinstance(value, bool):
             raise ConfigError(f"{path}: log.{key} = {value!r}: expected a {wanted.__name__}")
     return LogColumns(**log)
 
@@ -161,17 +169,28 @@ def _columns_from_table(
             [_numbers(table[columns.name(kind, i)], columns.name(kind, i), source)
              for i in range(1, n + 1)]
         )  # fmt: skip
-    return _checked(arrays, n, source)
+    names = {kind: [columns.name(kind, i) for i in range(1, n + 1)] for kind in need}
+    return _checked(arrays, n, source, {"t": [columns.t], **names})
 
 
 def _numbers(column: Array, name: str, source: str) -> Array:
+    """A column the log's mapping names, as numbers (the others are never converted: a log's
+    status or frame-name columns do not stop it from being read)."""
     try:
         return np.asarray(column, dtype=float)
     except (TypeError, ValueError):
+        for k, cell in enumerate(np.asarray(column).reshape(-1)):
+            try:
+                float(cell)
+            except (TypeError, ValueError):
+                raise ConfigError(f"{source}: {str(cell).strip()[:30]!r} in column {name!r} "
+                                  f"(sample {k + 1}) is not a number") from None  # fmt: skip
         raise ConfigError(f"{source}: column {name} holds values that are not numbers") from None
 
 
-def _checked(arrays: dict[str, Array], n: int, source: str) -> Log:
+def _checked(arrays: dict[str, Array], n: int, source: str,
+             names: dict[str, list[str]] | None = None) -> Log:  # fmt: skip
+    """``names``: the log's own column names per kind, for the messages."""
     t = arrays["t"].reshape(-1)
     for kind, a in arrays.items():
         if a.shape[0] != t.shape[0] or (kind != "t" and a.shape[1:] != (n,)):
@@ -181,6 +200,8 @@ def _checked(arrays: dict[str, Array], n: int, source: str) -> Log:
         if bad.size:
             row, col = bad[0]
             label = kind if kind == "t" else f"{kind}{col + 1}"
+            if names and kind in names and names[kind][col] != label:
+                label = f"{label} (column {names[kind][col]!r})"
             raise ConfigError(f"{source}: {label} is not a finite number at row {row + 1}")
     big = np.argwhere(np.abs(np.column_stack([a.reshape(t.size, -1) for a in arrays.values()]))
                       > MAX_MAGNITUDE)  # fmt: skip
@@ -223,17 +244,9 @@ def _read_csv(path: Path) -> dict[str, Array]:
         raise ConfigError(f"{path}: a header and no samples (expected one sample per line)")
     try:
         values = np.array(body, dtype=float)
-    except ValueError:
-        for number, row in enumerate(body, start=2):
-            for name, cell in zip(header, row, strict=True):
-                try:
-                    float(cell)
-                except ValueError:
-                    raise ConfigError(
-                        f"{path}: {cell.strip()[:30]!r} in column {name!r} (sample {number - 1}) "
-                        "is not a number"
-                    ) from None
-        raise
+    except ValueError:  # some column is text: kept as text, converted only if the log uses it
+        cells = np.array(body, dtype=object)
+        return {name: cells[:, j] for j, name in enumerate(header)}
     return {name: values[:, j] for j, name in enumerate(header)}
 
 

@@ -39,6 +39,7 @@ from robustarm.workflows.identify.clean import stack
 from robustarm.workflows.identify.pipeline import Identification
 
 CONFIDENCE = 0.95
+INFORMATIVE = 10.0  # bounds beyond this many times the data's own scale say nothing
 
 
 @dataclass(frozen=True)
@@ -61,9 +62,28 @@ class Uncertainty:
     region: str = "least squares"  # "physical" (θ of the consistent fit) or "least squares"
     ls_not_physical: float = 0.0  # the fraction of the least-squares ellipsoid's plants that are
     # no arm (B(q) not positive definite at some state of the data)
+    tau_peak: float = float("nan")  # the largest ‖τ‖ logged [N·m]
+    B_hat_max: float = float("nan")  # the identified model's largest eigenvalue of B(q) [kg·m²]
+
+    @property
+    def uninformative(self) -> str:
+        """Why these bounds say nothing about the arm ("" where they do): the region reaches
+        plants the data cannot tell apart (weakly excited parameters, a dead torque channel),
+        whose model error dwarfs every torque logged or whose inertia no arm of this size has."""
+        reasons = []
+        if np.isfinite(self.tau_peak) and self.Phi > INFORMATIVE * self.tau_peak:
+            reasons.append(f"Φ is {self.Phi / self.tau_peak:.3g}× the largest logged torque "
+                           f"‖τ‖ = {self.tau_peak:.4g} N·m")  # fmt: skip
+        if np.isfinite(self.B_hat_max) and 1.0 / self.B_m > INFORMATIVE * self.B_hat_max:
+            reasons.append(
+                f"a plant's largest inertia 1/B_m = {1.0 / self.B_m:.3g} kg·m² is "
+                f"{1.0 / (self.B_m * self.B_hat_max):.3g}× the identified model's"
+            )
+        return "; ".join(reasons)
 
     def as_dict(self) -> dict[str, float | str]:
-        return {k: v if isinstance(v, str) else float(v) for k, v in asdict(self).items()}
+        out = {k: v if isinstance(v, str) else float(v) for k, v in asdict(self).items()}
+        return out | {"uninformative": self.uninformative}
 
     def describe(self) -> list[str]:
         lines = [
@@ -77,6 +97,11 @@ class Uncertainty:
             f"  B_m = {self.B_m:.4g}, B_M = {self.B_M:.4g} 1/(kg·m²) (eq. 3.32), "
             f"Q_M = sup‖q̈‖ = {self.Q_M:.4g} rad/s²",
         ]
+        if self.uninformative:
+            lines.append(f"  these bounds are not informative: {self.uninformative} — the "
+                         "region reaches plants the data do not tell apart (weakly excited "
+                         "parameters, a dead torque channel); excite more, or read them as "
+                         "unknown")  # fmt: skip
         if np.isnan(self.rho0):
             lines.append("  the bound-based ρ does not exist: α ≥ 1 (eq. 3.30 fails)")
         else:
@@ -154,9 +179,11 @@ def uncertainty(
     Q_M = float(np.linalg.norm(data.ddq, axis=-1).max())
     rho0, rho1 = bound_rho(alpha, Q_M, B_M, Phi + Phi_residual, K_norm)
     kept = int(possible[1:].sum())  # the centre is not a boundary plant
+    tau_peak = float(np.linalg.norm(data.tau, axis=-1).max())
+    B_hat_max = float(np.linalg.eigvalsh(B_hat)[..., -1].max())
     return Uncertainty(
         alpha, Phi, Phi_residual, B_m, B_M, Q_M, K_norm, rho0, rho1, kept, len(index),
-        plants - kept, CONFIDENCE, region, ls_not_physical,
+        plants - kept, CONFIDENCE, region, ls_not_physical, tau_peak, B_hat_max,
     )  # fmt: skip
 
 
