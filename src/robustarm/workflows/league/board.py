@@ -167,10 +167,11 @@ def _html(board: dict[str, Any], out: Path) -> None:
     write_page(out / "leaderboard.html", f"League {board['name']}", body, force=True)
 
 
-def write_board(file: LeagueFile, tuning: TuningFile, records: list[dict[str, Any]], out: Path
-                ) -> tuple[dict[str, Any], list[str]]:  # fmt: skip
+def write_board(file: LeagueFile, tuning: TuningFile, records: list[dict[str, Any]], out: Path,
+                *, plants: int, holdout: int) -> tuple[dict[str, Any], list[str]]:  # fmt: skip
     """Rank the entries and write the leaderboard's files (``tuning``: any entry's, for the
-    shared part); the board and the files' names."""
+    shared part; ``plants``, ``holdout``: how many tuning and hold-out plants, every point of
+    the campaign counted); the board and the files' names."""
     objective = tuning.objectives[0]
     entries = ranked(records)
     board: dict[str, Any] = {
@@ -180,8 +181,8 @@ def write_board(file: LeagueFile, tuning: TuningFile, records: list[dict[str, An
         "metric": objective.metric,
         "label": f"{objective.statistic} of {objective.metric} [{METRICS[objective.metric][1]}]",
         "constraints": [c.statement() for c in tuning.constraints],
-        "samples": tuning.samples,
-        "holdout": tuning.holdout,
+        "samples": plants,
+        "holdout": holdout,
         "seed": tuning.seed,
         "trials": tuning.trials,
         "winner": entries[0]["name"],

@@ -216,7 +216,10 @@ def league(loaded: LoadedLeague | str | Path, out: str | Path, *, resume: bool =
     finally:
         if bar is not None:
             bar.close()
-    board, written = write_board(loaded.file, loaded.tunings[0].file, records, out)
+    first = loaded.tunings[0]
+    board, written = write_board(loaded.file, first.file, records, out,
+                                 plants=first.plants().n_plants,
+                                 holdout=first.plants(holdout=True).n_plants)  # fmt: skip
     write_marker(out, [LEAGUE_FILE, *written, "entries"], "league")
     if not quiet:
         print((out / "leaderboard.md").read_text(encoding="utf-8"), file=sys.stdout)
