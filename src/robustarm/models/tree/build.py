@@ -91,7 +91,10 @@ def from_urdf(
         # a start model (identify's) may be as wrong as this: the fit is the answer, and the
         # fitted model and every plant are checked for a positive definite B(q) themselves
         warnings.warn(f"{origin}: {error}", InconsistentInertia, stacklevel=2)
-    return PinocchioModel(tree, joint_friction or Friction(), tip_frame)
+    try:
+        return PinocchioModel(tree, joint_friction or Friction(), tip_frame)
+    except RobotDescriptionError as error:  # e.g. a joint type robustarm does not model
+        raise RobotDescriptionError(f"{origin}: {error}") from None
 
 
 def _joint_model(joint: ChainJoint) -> Any:
