@@ -54,6 +54,9 @@ def register(sub: Any) -> None:
     )
     p.add_argument("data", nargs="+", type=Path, metavar="DATA", help="log files or run folders")
     p.add_argument("--robot", required=True, help="the start model: a built-in robot or a .urdf")
+    p.add_argument("--lock", action="append", default=[], metavar="JOINT",
+                   help="a joint of the .urdf to hold at zero and remove, e.g. a gripper's "
+                   "finger the log does not have (repeatable)")  # fmt: skip
     p.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
     p.add_argument("--validate", action="append", default=[], type=Path, metavar="FILE",
                    help="a held-out log (repeatable; default: the last --holdout)")  # fmt: skip
@@ -132,6 +135,7 @@ def cmd_identify(args: argparse.Namespace) -> int:
             validate=args.validate,
             base=args.base,
             columns=args.columns,
+            locked=tuple(args.lock),
         )
     )
     return 0

@@ -70,3 +70,31 @@ def test_bounds_far_beyond_the_datas_scale_are_said_to_be_uninformative() -> Non
     assert "Φ is" in wild.uninformative and "1/B_m" in wild.uninformative
     assert any("not informative" in line for line in wild.describe())
     assert wild.as_dict()["uninformative"] == wild.uninformative
+
+
+def test_lock_removes_a_urdf_joint_the_log_does_not_have(tmp_path: Path) -> None:
+    """identify --lock: a vendor URDF with gripper fingers against a log of the arm's joints."""
+    from robustarm.workflows.identify.command import start_model
+
+    inertia = '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/>'
+
+    def link(name: str) -> str:
+        return (f'<link name="{name}"><inertial><origin xyz="0.1 0 0"/><mass value="1.0"/>'
+                f"{inertia}</inertial></link>")  # fmt: skip
+
+    def joint(name: str, parent: str, child: str, kind: str = "revolute") -> str:
+        return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+                f'<child link="{child}"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>'
+                '<limit lower="-1" upper="1" effort="9" velocity="2"/></joint>')  # fmt: skip
+
+    urdf = tmp_path / "arm_with_finger.urdf"
+    urdf.write_text('<robot name="arm"><link name="world"/>' + link("l1") + link("finger")
+                    + joint("j1", "world", "l1") + joint("finger_joint", "l1", "finger",
+                                                          "prismatic") + "</robot>",
+                    encoding="utf-8")  # fmt: skip
+    assert start_model(str(urdf), {}).n == 2
+    assert start_model(str(urdf), {}, ("finger_joint",)).n == 1
+    with pytest.raises(ConfigError, match="no joints named"):
+        start_model(str(urdf), {}, ("thumb",))
+    with pytest.raises(ConfigError, match="--lock"):
+        start_model("two_link", {}, ("j1",))

@@ -27,9 +27,10 @@ DEFAULT_BASE = {
 use, per robot (``--base`` names another)."""
 
 
-def start_model(robot: str, params: dict[str, float]) -> Model:
+def start_model(robot: str, params: dict[str, float], locked: tuple[str, ...] = ()) -> Model:
     """The model the user starts from: a built-in robot (closed-form ``params`` changed) or a
-    URDF file."""
+    URDF file (``locked``: its joints held at zero and removed, e.g. a gripper's fingers that
+    the log does not have)."""
     if robot.lower().endswith(".urdf"):
         from robustarm.models.tree.build import from_urdf
 
@@ -37,9 +38,12 @@ def start_model(robot: str, params: dict[str, float]) -> Model:
             raise ConfigError("--param: a URDF's parameters are the file's")
         try:
             # the start model may be inconsistent: a warning, and the fit is the answer
-            return from_urdf(robot, inconsistent="warn")
+            return from_urdf(robot, inconsistent="warn", locked_joints=locked)
         except ValueError as exc:
             raise ConfigError(f"--robot: {exc}") from None
+    if locked:
+        raise ConfigError(f"--lock: {robot} is a built-in robot (its joints are the ones it "
+                          "has); --lock takes the joints of a .urdf")  # fmt: skip
     if robot not in builtin_robots():
         raise ConfigError(
             f"--robot {robot!r}: expected a built-in robot ({', '.join(builtin_robots())}) "
@@ -129,14 +133,16 @@ def run_identify(
     validate: list[Path] | None = None,
     base: str | None = None,
     columns: Path | None = None,
+    locked: tuple[str, ...] = (),
 ) -> str:
     """The whole command; returns the text it prints. ConfigError on bad input (nothing written).
-    columns : a TOML file whose [log] table maps the logs' columns (LogColumns)."""
+    columns : a TOML file whose [log] table maps the logs' columns (LogColumns); locked : joints
+    of a URDF held at zero and removed (a gripper's fingers)."""
     from robustarm.output.folders import atomic_folder, check_replaceable
     from robustarm.workflows.identify.write import generated_base, write_outputs
 
     check_replaceable(out, kind="identify")
-    start = start_model(robot, params or {})
+    start = start_model(robot, params or {}, locked)
     base_path = resolve_base(robot, base)
     started = time.perf_counter()
     mapping = read_columns(columns) if columns is not None else None
