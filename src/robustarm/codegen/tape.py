@@ -32,6 +32,7 @@ class Tape:
     def __init__(self) -> None:
         self.lines: list[tuple[str, str, tuple[Var, ...]]] = []
         self.statements: dict[int, str] = {}  # line -> its C where it is a call, not a value
+        self.sizes: dict[str, int] = {}  # input array -> its length
         self._seen: dict[str, Var] = {}
 
     def record(self, text: str, operands: tuple[Var, ...]) -> Var:
@@ -54,12 +55,14 @@ class Tape:
             values = list(np.ravel(np.asarray(arg, dtype=object)))
             operands += [v for v in values if isinstance(v, Var)]
             base = _whole_array(values)
+            if base is not None and self.sizes.get(base) != len(values):
+                base = None  # a part of an input array: gathered, not passed whole
             if base is None:
                 base = f"a{k}"
                 gathers.append(f"const double {base}[{len(values)}] = "
                                f"{{{', '.join(_text(v) for v in values)}}};")  # fmt: skip
             names.append(base)
-        key = f"{function}({', '.join(names)}) | {' '.join(gathers)}"
+        key = f"{function}({', '.join(names)}) | {' '.join(gathers)} | {size}"
         known = self._seen.get(key)
         if known is not None:
             return [Var(self, f"{known.name}[{i}]", known.index) for i in range(size)]
@@ -74,6 +77,7 @@ class Tape:
 
     def inputs(self, array: str, size: int) -> list[Var]:
         """``array[0]`` … ``array[size − 1]`` as values read from the C argument."""
+        self.sizes[array] = size
         return [Var(self, f"{array}[{i}]", -1) for i in range(size)]
 
 
@@ -184,18 +188,23 @@ class Var:
     def __pow__(self, other: Any) -> Any:
         if isinstance(other, np.ndarray):  # an array's own operator broadcasts
             return NotImplemented
+        if _is(other, 2.0):  # NumPy's fast paths for arrays: x·x and sqrt, not pow
+            return self._op("*", self)
+        if _is(other, 0.5):
+            return self.sqrt()
         return self.tape.record(f"pow({self.name}, {_text(other)})", _vars(self, other))
 
     # kernels.sign, clip, isfinite and where call these on recorded values (a branch becomes
     # a C conditional expression, with the NaN behaviour of NumPy's functions)
     def sign(self) -> Var:
-        x = self.name
-        return self.tape.record(f"({x} > 0.0 ? 1.0 : ({x} < 0.0 ? -1.0 : {x}))", (self,))
+        x = self.name  # + 0.0: np.sign(-0.0) is 0.0; NaN stays NaN
+        return self.tape.record(f"({x} > 0.0 ? 1.0 : ({x} < 0.0 ? -1.0 : {x} + 0.0))", (self,))
 
     def clip(self, lo: Any, hi: Any) -> Var:
+        # min(max(x, lo), hi) as NumPy: hi last (it wins where lo > hi), NaN passes
         x, a, b = self.name, _text(lo), _text(hi)
-        return self.tape.record(f"({x} < {a} ? {a} : ({x} > {b} ? {b} : {x}))",
-                                _vars(self, lo, hi))  # fmt: skip
+        low = self.tape.record(f"({x} < {a} ? {a} : {x})", _vars(self, lo))
+        return self.tape.record(f"({low.name} > {b} ? {b} : {low.name})", _vars(low, hi))
 
     def isfinite(self) -> Var:
         return self.tape.record(f"(isfinite({self.name}) ? 1.0 : 0.0)", (self,))
@@ -207,6 +216,13 @@ class Var:
 
     def __bool__(self) -> bool:
         raise TypeError("a kernel branched on a joint variable: it cannot be taped")
+
+    def _compared(self, other: Any) -> Any:
+        raise TypeError("a law compared a recorded value (a gain, a state, a measurement): a "
+                        "comparison cannot be taped; use robustarm.kernels.where")  # fmt: skip
+
+    __eq__ = __ne__ = __lt__ = __le__ = __gt__ = __ge__ = _compared
+    __hash__ = object.__hash__
 
 
 def _vars(*xs: Any) -> tuple[Var, ...]:

@@ -153,15 +153,20 @@ def _generator_stamp() -> str:
 
 @functools.cache
 def _class_source(cls: type) -> bytes:
-    """A hash of the file that defines ``cls`` (ValueError where there is none: a class made
-    at the prompt is described by its generated text instead)."""
-    try:
-        path = inspect.getsourcefile(cls)
-    except TypeError:
-        path = None
-    if path is None or not Path(path).is_file():
-        raise ValueError(f"{cls.__qualname__} has no source file")
-    return hashlib.sha256(Path(path).read_bytes()).digest()
+    """A hash of the files that define ``cls`` and its bases (ValueError where one has none: a
+    class made at the prompt or in a notebook is described by its generated text instead)."""
+    digest = hashlib.sha256()
+    for klass in cls.__mro__:
+        if klass is object:
+            continue
+        try:
+            path = inspect.getsourcefile(klass)
+        except (TypeError, OSError):  # a built-in, or a class of __main__ without a file
+            path = None
+        if path is None or not Path(path).is_file():
+            raise ValueError(f"{klass.__qualname__} has no source file")
+        digest.update(Path(path).read_bytes())
+    return digest.digest()
 
 
 def _describe(obj: Any, out: list[bytes], depth: int = 0) -> None:

@@ -216,3 +216,23 @@ def test_the_shipped_leagues_are_checked_whole(tmp_path, monkeypatch, capsys) ->
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "gen3/ident/campaign.toml" in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_an_entry_with_no_feasible_trial_is_scored_as_it_starts(tmp_path) -> None:
+    """No trial meets the constraint and the start is no point of the space (a shared gain
+    over joints that differ): the entry is the starting design, and the board says so."""
+    text = SMALL.replace(
+        '[[constraints]]\nmetric = "diverged"\nmax = 0\nat = "every"',
+        '[[constraints]]\nmetric = "max_torque"\nmax = 1.0\nat = "every"',
+    )
+    text = text.replace("omega_c = [8.0, 8.0]", "omega_c = [8.0, 9.0]").replace(
+        "per_joint = true", "shared = true"
+    )
+    text = text.replace("trials = 4", "trials = 2")
+    (tmp_path / "hard.toml").write_text(text, encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["league", str(tmp_path / "hard.toml"), "--out", str(out), "--quiet"]) == 0
+    adrc = next(e for e in _board(out)["entries"] if e["name"] == "ADRC")
+    assert adrc["feasible_trial"] is False and adrc["params"] is None
+    assert not adrc["holdout"]["feasible"]
+    assert "none feasible" in (out / "leaderboard.md").read_text(encoding="utf-8")

@@ -37,7 +37,9 @@ from robustarm.codegen.tape import Tape, Var, straight_line
 from robustarm.resources import ConfigError
 from robustarm.trajectories import Reference
 
-_RESERVED = {"N", "P", "STATUS_OK", "STATUS_SATURATED"}
+# C names the law's constants may not take: the file's macros, math.h's, the model's prefix
+_RESERVED = {"N", "P", "STATUS_OK", "STATUS_SATURATED", "NAN", "INFINITY", "HUGE_VAL", "M_PI",
+             "EOF", "NULL"}  # fmt: skip
 _STEP_INPUTS = ("t", "q", "dq", "q_d", "dq_d", "ddq_d")
 
 
@@ -84,7 +86,8 @@ def _is_number(value: Any) -> bool:
 
 def _constant_name(field: str) -> str:
     name = field.upper()
-    if not re.fullmatch(r"[A-Z][A-Z0-9_]*", name) or name in _RESERVED:
+    if (not re.fullmatch(r"[A-Z][A-Z0-9_]*", name) or name in _RESERVED
+            or name.startswith(("P_", "MODEL_", "LOOP_", "ROBUSTARM_"))):  # fmt: skip
         name = f"LAW_{re.sub(r'[^A-Z0-9_]', '_', name)}"
     return name
 
@@ -103,6 +106,12 @@ def _on_tape(controller: Any, tape: Tape, n: int) -> tuple[Any, list[tuple[str, 
             constants.append((f.name, name, value))
             value = _recorded(tape, name, value)
         object.__setattr__(ghost, f.name, value)  # no __post_init__: it would check numbers
+    names = [c for _, c, _ in constants]
+    twice = sorted({c for c in names if names.count(c) > 1})
+    if twice:
+        raise ConfigError(f"controller: {type(controller).__name__}'s fields "
+                          f"{[f for f, c, _ in constants if c == twice[0]]} would share the C "
+                          f"name {twice[0]}: rename one")  # fmt: skip
     return ghost, constants
 
 
@@ -167,7 +176,10 @@ def traced_key(controller: Any) -> Any:
     baked = []
     for f in dataclasses.fields(controller):
         value = getattr(controller, f.name)
-        if f.name == "model" or _is_number(value):
+        if f.name == "model":
+            continue
+        if _is_number(value):  # recorded, but its shape is the text's
+            baked.append((f.name, ("shape", np.shape(value))))
             continue
         try:
             hash(value)
@@ -214,6 +226,13 @@ def traced_code(controller: Any) -> LawCode:
                 value = value.reshape(np.shape(getattr(state0, field)))
             object.__setattr__(state_in, field, value)
         tau, state = ghost(t, q, dq, Reference(q_d, dq_d, ddq_d), state_in)
+        for field, size, array, _ in fields:
+            after = np.asarray(getattr(state, field), dtype=object)
+            if after.size != size or (after.ndim > 0) != array:
+                before = np.shape(getattr(state0, field))
+                raise ConfigError(f"controller: {name}'s state field {field!r} has shape "
+                                  f"{before} after init and {after.shape} after a step: a "
+                                  "state keeps its shape")  # fmt: skip
         tau = np.ravel(np.asarray(tau, dtype=object))
         if tau.shape != (n,):
             raise ConfigError(f"controller: {name} returned {tau.shape[0]} torques for {n} joints")

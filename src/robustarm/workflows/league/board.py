@@ -60,7 +60,9 @@ def _rows(board: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
             "; ".join(met) or "(none)", f"{h['diverged']}/{h['size']}",
             _number(metrics.get("control_effort", {}).get("p95")),
             _number(metrics.get("torque_total_variation", {}).get("p95")),
-            f"{e['trials']['complete']} trials" if e["trials"] else "fixed",
+            (f"{e['trials']['complete']} trials" + ("" if e.get("feasible_trial", True)
+                                                     else ", none feasible: the start")
+             if e["trials"] else "fixed"),
         ])  # fmt: skip
     return header, rows
 

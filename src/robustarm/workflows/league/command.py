@@ -80,8 +80,23 @@ def load_league(path: str | Path, overrides: tuple[str, ...] = ()) -> LoadedLeag
     return LoadedLeague(file, tuple(tunings))
 
 
-def _fingerprint(text: str) -> str:
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+def _fingerprint(loaded: LoadedLeague) -> str:
+    """What the league is made of: its file, each entry's resolved tuning table and the bytes
+    of every file those name (the uncertainty campaign, the bases), so that a league is not
+    resumed over plants that changed under it (identify run again, another folder)."""
+    import json
+
+    digest = hashlib.sha256(loaded.file.text.encode())
+    for entry in loaded.file.entries:
+        digest.update(json.dumps(entry.table, sort_keys=True, default=str).encode())
+        for key in ("uncertainty", "base"):
+            value = entry.table.get(key)
+            if isinstance(value, str) and Path(value).is_file():
+                digest.update(Path(value).read_bytes())
+    return digest.hexdigest()[:32]
+
+
+FINGERPRINT = ".league-fingerprint"
 
 
 def _write(path: Path, text: str) -> None:
@@ -128,13 +143,18 @@ def _run_entry(entry: Entry, tuning: Tuning, folder: Path, *, threads: int,
     _write(folder / "tuning.toml", tomli_w.dumps(entry.table))
     params: dict[str, Any] | None = None
     trials: dict[str, Any] | None = None
+    feasible_trial = True
     if entry.tuned:
         outcome = tune(tuning, folder / "tune", threads=threads, quiet=True, cluster=cluster)
         params, trials = outcome.report["best_params"], outcome.report["trials"]
-        if params is None:  # no trial met every constraint on the tuning plants
-            params = outcome.report["start"]["params"] if outcome.report["start"] else None
-    design = best_experiment(tuning, params or {}, notes=None if entry.tuned else
-                             f"The fixed design of the league entry {entry.name!r}.")  # fmt: skip
+        if params is None:  # no trial met every constraint on the tuning plants: the start
+            feasible_trial = False
+            start = outcome.report["start"]
+            params = start["params"] if start and start["params"] else None
+    notes = None if params else (f"The starting design of the league entry {entry.name!r}"
+                                 + ("." if not entry.tuned else ": no trial met every "
+                                    "constraint on the tuning plants."))  # fmt: skip
+    design = best_experiment(tuning, params, notes=notes)
     _write(folder / "design.toml", design)
     file = tuning.file
     held = evaluate(tuning.plants(holdout=True), tuning.design(params), threads=threads)
@@ -150,29 +170,37 @@ def _run_entry(entry: Entry, tuning: Tuning, folder: Path, *, threads: int,
         "tuned": entry.tuned,
         "controller": tuning.campaign.points[0].table.get("controller", {}).get("type"),
         "trials": trials,
+        "feasible_trial": feasible_trial,
         "params": params,
         "holdout": report,
         "per_plant": per_plant,
         "c": _c_files(folder / "design.toml", folder / "c", entry.name),
     }
-    _write(folder / ENTRY_FILE, json_text(record))
-    return record
+    text = json_text(record)
+    _write(folder / ENTRY_FILE, text)
+    import json
+
+    return dict(json.loads(text))  # as a resumed league reads it back (inf and NaN as null)
 
 
-def _open(folder: Path, text: str, *, resume: bool) -> None:
-    """Make DIR, or, resuming, check that it holds this league (its file unchanged)."""
-    recorded = folder / LEAGUE_FILE
+def _open(folder: Path, loaded: LoadedLeague, *, resume: bool) -> None:
+    """Make DIR, or, resuming, check that it holds this league (its file and what it reads
+    unchanged)."""
+    recorded, stamp = folder / LEAGUE_FILE, folder / FINGERPRINT
+    mine = _fingerprint(loaded)
     if resume and recorded.is_file():
-        if _fingerprint(read_text(recorded, what="the league file")) != _fingerprint(text):
-            raise ConfigError(f"--out {folder}: holds a league made from another file (or other "
-                              "--set values); resume it with the same ones, or choose a new "
-                              "folder")  # fmt: skip
+        theirs = read_text(stamp, what="the league's fingerprint") if stamp.is_file() else ""
+        if theirs.strip() != mine:
+            raise ConfigError(f"--out {folder}: holds a league made from another file, other "
+                              "--set values or other plants (a campaign or base file changed); "
+                              "resume it with the same ones, or choose a new folder")  # fmt: skip
         return
-    if not resume and folder.exists() and (folder / LEAGUE_FILE).exists():
-        raise ConfigError(f"--out {folder}: holds a league already; pass --resume to finish it, "
-                          "or choose a new folder")  # fmt: skip
+    if folder.exists() and (recorded.exists() or (folder / "entries").exists()):
+        raise ConfigError(f"--out {folder}: holds a league already; pass --resume to finish it "
+                          "(with the file it was made from), or choose a new folder")  # fmt: skip
     prepare_output_root(folder, kind="league")
-    _write(recorded, text)
+    _write(recorded, loaded.file.text)
+    _write(stamp, mine + "\n")
 
 
 def league(loaded: LoadedLeague | str | Path, out: str | Path, *, resume: bool = False,
@@ -191,7 +219,7 @@ def league(loaded: LoadedLeague | str | Path, out: str | Path, *, resume: bool =
         from robustarm.workflows.campaign.executors import DaskExecutor
 
         DaskExecutor(cluster).check()  # an unreachable cluster: refused before DIR is made
-    _open(out, loaded.file.text, resume=resume)
+    _open(out, loaded, resume=resume)
     records, ran = [], 0
     bar = None if quiet else progress_bar(total=len(loaded.file.entries), desc="league",
                                           unit="entry")  # fmt: skip
@@ -220,7 +248,7 @@ def league(loaded: LoadedLeague | str | Path, out: str | Path, *, resume: bool =
     board, written = write_board(loaded.file, first.file, records, out,
                                  plants=first.plants().n_plants,
                                  holdout=first.plants(holdout=True).n_plants)  # fmt: skip
-    write_marker(out, [LEAGUE_FILE, *written, "entries"], "league")
+    write_marker(out, [LEAGUE_FILE, FINGERPRINT, *written, "entries"], "league")
     if not quiet:
         print((out / "leaderboard.md").read_text(encoding="utf-8"), file=sys.stdout)
     return LeagueOutcome(out, board, ran)

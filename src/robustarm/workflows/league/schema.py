@@ -171,7 +171,7 @@ def parse_league(table: dict[str, Any], *, folder: Path, default_name: str, text
         raise ConfigError(f"name = {name!r}: expected the league's name (a string)")
     shared = {k: v for k, v in table.items() if k != "entries"}
     made = [_entry_table(shared, e, _slug(name), folder, k) for k, e in enumerate(entries)]
-    slugs = [e.slug for e in made]
+    slugs = [e.slug.casefold() for e in made]  # "PD" and "pd": one folder where case folds
     twice = sorted({s for s in slugs if slugs.count(s) > 1})
     if twice:
         raise ConfigError(f"entries: two entries are named {twice[0]!r} (as a folder name); "

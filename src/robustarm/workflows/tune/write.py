@@ -45,7 +45,8 @@ def _write(path: Path, text: str) -> None:
     os.replace(partial, path)
 
 
-def best_experiment(tuning: Tuning, params: dict[str, Any], *, notes: str | None = None) -> str:
+def best_experiment(tuning: Tuning, params: dict[str, Any] | None, *,
+                    notes: str | None = None) -> str:  # fmt: skip
     """The best design as experiment-file text: the base experiment (with the uncertainty
     campaign's and the tuning file's replace/set) and the design's overrides (``notes``: in
     place of the tuned values' list)."""
@@ -56,7 +57,8 @@ def best_experiment(tuning: Tuning, params: dict[str, Any], *, notes: str | None
         apply(table, key, value, f"the design's {key}")
     config: ExperimentConfig = parse_experiment(table)
     notes = notes or f"Tuned by robustarm tune ({tuning.file.name}): " + ", ".join(
-        f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in params.items()
+        f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
+        for k, v in (params or {}).items()
     )
     config = dataclasses.replace(config, name=f"{tuning.file.name}_best", notes=notes)
     return dump_experiment(config)
