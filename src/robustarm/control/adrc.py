@@ -30,18 +30,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robustarm.control.base import PlantAcceleration
-from robustarm.kernels import isfinite, where
+from robustarm.control.base import PlantAcceleration, elapsed, positive_vector
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
-
-
-def _positive(name: str, values: Array, n: int) -> Array:
-    array = np.asarray(values, dtype=float)
-    if array.shape != (n,) or not np.all(np.isfinite(array)) or not np.all(array > 0):
-        raise ValueError(f"{name} = {np.asarray(values).tolist()}: expected {n} positive numbers")
-    return array
 
 
 def nominal_input_gain(model: Model) -> Array:
@@ -75,10 +67,10 @@ class ADRC:
 
     def __post_init__(self) -> None:
         n = self.model.n
-        object.__setattr__(self, "omega_c", _positive("omega_c", self.omega_c, n))
-        object.__setattr__(self, "omega_o", _positive("omega_o", self.omega_o, n))
+        object.__setattr__(self, "omega_c", positive_vector("omega_c", self.omega_c, n))
+        object.__setattr__(self, "omega_o", positive_vector("omega_o", self.omega_o, n))
         b0 = nominal_input_gain(self.model) if self.b0 is None else self.b0
-        object.__setattr__(self, "b0", _positive("b0", b0, n))
+        object.__setattr__(self, "b0", positive_vector("b0", b0, n))
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> ADRCState:
         zero = np.zeros(self.model.n)
@@ -95,7 +87,7 @@ class ADRC:
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, ADRCState]:
         w_o, w_c, b0 = self.omega_o, self.omega_c, np.asarray(self.b0)  # set by __post_init__
-        dt = where(isfinite(state.t), t - state.t, 0.0)
+        dt = elapsed(t, state.t)
         eps = state.z1 - q
         z1 = state.z1 + dt * (state.z2 - (3.0 * w_o) * eps)
         z2 = state.z2 + dt * ((state.z3 - (3.0 * w_o * w_o) * eps) + b0 * state.tau)

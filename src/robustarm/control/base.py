@@ -67,7 +67,16 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from robustarm.kernels import add_into, boundary, kernel, matvec_add_into, matvec_into, sub_into
+from robustarm.kernels import (
+    add_into,
+    boundary,
+    isfinite,
+    kernel,
+    matvec_add_into,
+    matvec_into,
+    sub_into,
+    where,
+)
 from robustarm.models.base import Model, bias_forces
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -117,6 +126,28 @@ def as_gain_matrix(name: str, gain: Array, n: int | None = None) -> Array:
     if np.linalg.eigvalsh(K).min() <= 0:
         raise ValueError(f"{name} = {K.tolist()}: expected a positive definite gain")
     return K
+
+
+def positive_vector(name: str, values: Array, n: int) -> Array:
+    """``values`` as (n,) finite positive numbers (a law's widths, rates, bandwidths), or a
+    ValueError naming ``name`` and what was expected."""
+    array = np.asarray(values, dtype=float)
+    if array.shape != (n,) or not np.all(np.isfinite(array)) or not np.all(array > 0):
+        raise ValueError(f"{name} = {np.asarray(values).tolist()}: expected {n} positive numbers")
+    return array
+
+
+def elapsed(t: Any, t_prev: Any) -> Any:
+    """t − t_prev, or 0 at the first sample (t_prev NaN): the period a law's sum or observer
+    advances by, written with the choices the C tape prints (kernels.where)."""
+    return where(isfinite(t_prev), t - t_prev, 0.0)
+
+
+def sliding_terms(Lambda: Array, q: Array, dq: Array, ref: Reference) -> tuple[Array, Array, Array]:
+    """s = q̃̇ + Λ q̃, q̇_r = q̇_d + Λ q̃ and q̈_r = q̈_d + Λ q̃̇ of the sliding-mode laws (Slotine &
+    Li 1991, §7.2 and §9.3), Λ (n,)."""
+    e, de = ref.q - q, ref.dq - dq
+    return de + Lambda * e, ref.dq + Lambda * e, ref.ddq + Lambda * de
 
 
 @kernel

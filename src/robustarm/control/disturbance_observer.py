@@ -33,8 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robustarm.control.base import PlantAcceleration, as_gain_matrix
-from robustarm.kernels import isfinite, where
+from robustarm.control.base import PlantAcceleration, as_gain_matrix, elapsed, positive_vector
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -69,11 +68,7 @@ class DisturbanceObserver:
         n = self.model.n
         object.__setattr__(self, "Kp", as_gain_matrix("Kp", self.Kp, n))
         object.__setattr__(self, "Kd", as_gain_matrix("Kd", self.Kd, n))
-        k_o = np.asarray(self.K_O, dtype=float)
-        if k_o.shape != (n,) or not np.all(np.isfinite(k_o)) or not np.all(k_o > 0):
-            raise ValueError(f"K_O = {np.asarray(self.K_O).tolist()}: expected {n} positive "
-                             "bandwidths [1/s]")  # fmt: skip
-        object.__setattr__(self, "K_O", k_o)
+        object.__setattr__(self, "K_O", positive_vector("K_O", self.K_O, n))
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> DisturbanceObserverState:
         n = self.model.n
@@ -94,7 +89,7 @@ class DisturbanceObserver:
     ) -> tuple[Array, DisturbanceObserverState]:
         m = self.model
         B, C, g, f = m.mass_matrix(q), m.coriolis(q, dq), m.gravity(q), m.friction(dq)
-        dt = where(isfinite(state.t), t - state.t, 0.0)
+        dt = elapsed(t, state.t)
         h = C.T @ dq - f - g  # ṗ = τ + h + τ_δ
         integral = state.integral + dt * ((state.tau + 0.5 * (h + state.h)) + state.r)
         r = self.K_O * (B @ dq - state.p0 - integral)

@@ -11,8 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robustarm.control.base import PlantAcceleration, as_gain_matrix
-from robustarm.kernels import isfinite, where
+from robustarm.control.base import PlantAcceleration, as_gain_matrix, elapsed
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
@@ -74,7 +73,7 @@ class PIDGravity:
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, PIDGravityState]:
         e, de = ref.q - q, ref.dq - dq
-        dt = where(isfinite(state.t), t - state.t, 0.0)  # a choice the C tape can print
+        dt = elapsed(t, state.t)
         integral: Array = state.integral + dt * e
         g_hat = np.asarray(self.model.gravity(q))
         tau: Array = self.Kp @ e + self.Ki @ integral + self.Kd @ de + g_hat

@@ -14,18 +14,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robustarm.control.base import PlantAcceleration, as_gain_matrix
+from robustarm.control.base import (
+    PlantAcceleration,
+    as_gain_matrix,
+    positive_vector,
+    sliding_terms,
+)
 from robustarm.kernels import clip
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
-
-
-def _positive(name: str, values: Array, n: int) -> Array:
-    array = np.asarray(values, dtype=float)
-    if array.shape != (n,) or not np.all(np.isfinite(array)) or not np.all(array > 0):
-        raise ValueError(f"{name} = {np.asarray(values).tolist()}: expected {n} positive numbers")
-    return array
 
 
 @dataclass(frozen=True)
@@ -49,10 +47,10 @@ class SlidingMode:
 
     def __post_init__(self) -> None:
         n = self.model.n
-        object.__setattr__(self, "Lambda", _positive("Lambda", self.Lambda, n))
+        object.__setattr__(self, "Lambda", positive_vector("Lambda", self.Lambda, n))
         object.__setattr__(self, "Kd", as_gain_matrix("Kd", self.Kd, n))
-        object.__setattr__(self, "k", _positive("k", self.k, n))
-        object.__setattr__(self, "phi", _positive("phi", self.phi, n))
+        object.__setattr__(self, "k", positive_vector("k", self.k, n))
+        object.__setattr__(self, "phi", positive_vector("phi", self.phi, n))
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> SlidingModeState:
         return SlidingModeState(s=np.zeros(self.model.n))  # each step sets s before reading it
@@ -67,9 +65,7 @@ class SlidingMode:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, SlidingModeState]:
-        e, de = ref.q - q, ref.dq - dq
-        s = de + self.Lambda * e
-        dq_r, ddq_r = ref.dq + self.Lambda * e, ref.ddq + self.Lambda * de
+        s, dq_r, ddq_r = sliding_terms(self.Lambda, q, dq, ref)
         m = self.model
         u_model = m.mass_matrix(q) @ ddq_r + m.coriolis(q, dq) @ dq_r + m.gravity(q)
         tau = u_model + self.Kd @ s + self.k * clip(s / self.phi, -1.0, 1.0)

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from robustarm.control.base import PlantAcceleration, as_gain_matrix
+from robustarm.control.base import PlantAcceleration, as_gain_matrix, elapsed, sliding_terms
 from robustarm.trajectories import Reference
 from robustarm.types import Array
 
@@ -97,12 +97,9 @@ class SlotineLi:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, SlotineLiState]:
-        e, de = ref.q - q, ref.dq - dq
-        s = de + self.Lambda * e
-        Y = split_regressor(
-            self.model.regressor, q, dq, ref.dq + self.Lambda * e, ref.ddq + self.Lambda * de
-        )
-        dt = t - state.t if np.isfinite(state.t) else 0.0
+        s, dq_r, ddq_r = sliding_terms(self.Lambda, q, dq, ref)
+        Y = split_regressor(self.model.regressor, q, dq, dq_r, ddq_r)
+        dt = elapsed(t, state.t)
         pi_hat: Array = state.pi_hat + dt * self.Gamma * (Y.T @ s)
         tau: Array = Y @ pi_hat + self.Kd @ s
         if self.torque_limit and np.any(np.abs(tau) > self.torque_limit):

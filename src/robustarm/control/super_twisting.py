@@ -25,18 +25,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robustarm.control.base import PlantAcceleration
-from robustarm.kernels import isfinite, sign, where
+from robustarm.control.base import PlantAcceleration, elapsed, positive_vector, sliding_terms
+from robustarm.kernels import sign
 from robustarm.models.base import Model
 from robustarm.trajectories import Reference
 from robustarm.types import Array
-
-
-def _positive(name: str, values: Array, n: int) -> Array:
-    array = np.asarray(values, dtype=float)
-    if array.shape != (n,) or not np.all(np.isfinite(array)) or not np.all(array > 0):
-        raise ValueError(f"{name} = {np.asarray(values).tolist()}: expected {n} positive numbers")
-    return array
 
 
 @dataclass(frozen=True)
@@ -63,7 +56,7 @@ class SuperTwisting:
     def __post_init__(self) -> None:
         n = self.model.n
         for name in ("Lambda", "k1", "k2"):
-            object.__setattr__(self, name, _positive(name, getattr(self, name), n))
+            object.__setattr__(self, name, positive_vector(name, getattr(self, name), n))
 
     def init(self, q0: Array, dq0: Array, ref0: Reference) -> SuperTwistingState:
         n = self.model.n
@@ -79,10 +72,8 @@ class SuperTwisting:
         *,
         plant_acceleration: PlantAcceleration | None = None,
     ) -> tuple[Array, SuperTwistingState]:
-        e, de = ref.q - q, ref.dq - dq
-        s = de + self.Lambda * e
-        dq_r, ddq_r = ref.dq + self.Lambda * e, ref.ddq + self.Lambda * de
-        dt = where(isfinite(state.t), t - state.t, 0.0)
+        s, dq_r, ddq_r = sliding_terms(self.Lambda, q, dq, ref)
+        dt = elapsed(t, state.t)
         sgn = sign(s)
         v = state.v + (dt * self.k2) * sgn
         m = self.model
