@@ -236,3 +236,60 @@ def test_an_entry_with_no_feasible_trial_is_scored_as_it_starts(tmp_path) -> Non
     assert adrc["feasible_trial"] is False and adrc["params"] is None
     assert not adrc["holdout"]["feasible"]
     assert "none feasible" in (out / "leaderboard.md").read_text(encoding="utf-8")
+
+
+HOSTILE = "x */ #include <stdio.h> <script>alert(1)</script> | ../../etc & `rm -rf ~`"
+
+
+def test_hostile_names_reach_no_code_html_or_path(tmp_path) -> None:
+    """A league and an entry named to break out of a C comment, an HTML page, a Markdown row
+    and a folder: the C comment, the page and the folder hold them as text."""
+    text = SMALL.replace('name = "small"', f'name = "{HOSTILE}"')
+    start = text.index("[[entries]]")
+    text = text[:start] + (f'[[entries]]\nname = "{HOSTILE}"\nbase = "seed_ct_uncertain"\n')
+    (tmp_path / "hostile.toml").write_text(text, encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["league", str(tmp_path / "hostile.toml"), "--out", str(out), "--quiet"]) == 0
+    (entry,) = (out / "entries").iterdir()
+    assert entry.parent == out / "entries" and ".." not in entry.name and "/" not in entry.name
+    html = (out / "leaderboard.html").read_text(encoding="utf-8")
+    assert "<script>" not in html and "&lt;script&gt;" in html
+    for c_file in (entry / "c").iterdir():
+        code = c_file.read_text(encoding="utf-8")
+        body = code.split("*/", 1)[1]  # after the provenance comment: no text of the file
+        assert "#include <stdio.h>" not in body.replace('#include "', "")
+        assert "alert" not in body
+    row = next(line for line in (out / "leaderboard.md").read_text(encoding="utf-8").splitlines()
+               if line.startswith("| 1 |"))  # fmt: skip
+    assert row.count(" | ") == 8  # the name's "|" is escaped: the row keeps its 9 cells
+
+
+@pytest.mark.parametrize("where", ["name", "entries"])
+def test_a_name_with_a_line_break_is_one_line_exit_2(where, tmp_path, capsys) -> None:
+    if where == "name":
+        text = SMALL.replace('name = "small"', 'name = "a\\nb"')
+    else:
+        text = SMALL.replace('name = "ADRC"', 'name = "AD\\nRC"')
+    (tmp_path / "bad.toml").write_text(text, encoding="utf-8")
+    assert main(["league", str(tmp_path / "bad.toml"), "--out", str(tmp_path / "out")]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
+def test_devices_fifos_and_a_users_folder_are_refused(tmp_path, capsys) -> None:
+    import os
+
+    fifo = tmp_path / "league.toml"
+    os.mkfifo(fifo)
+    (tmp_path / "good.toml").write_text(SMALL, encoding="utf-8")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my own", encoding="utf-8")
+    for argv in (["/dev/zero", "--out", str(tmp_path / "o1")],
+                 [str(fifo), "--out", str(tmp_path / "o2")],
+                 [str(tmp_path / "good.toml"), "--out", str(mine)]):  # fmt: skip
+        assert main(["league", *argv]) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert not (tmp_path / "o1").exists() and not (tmp_path / "o2").exists()
+    assert sorted(p.name for p in mine.iterdir()) == ["notes.txt"]
+    assert (mine / "notes.txt").read_text(encoding="utf-8") == "my own"

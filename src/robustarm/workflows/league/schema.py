@@ -85,7 +85,7 @@ class LeagueFile:
 
 def _slug(name: str) -> str:
     """A folder name for an entry (letters, digits, ``_-.``; never ``.`` or ``..``)."""
-    slug = re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("._") or "entry"
+    slug = re.sub(r"\.{2,}", ".", re.sub(r"[^A-Za-z0-9_.-]+", "_", name)).strip("._-") or "entry"
     return slug[:60]
 
 
@@ -110,6 +110,9 @@ def _entry_table(shared: dict[str, Any], entry: dict[str, Any], league: str, fol
     name = entry.get("name")
     if not isinstance(name, str) or not name.strip():
         raise ConfigError(f"{where}.name: expected the entry's name (a string)")
+    if len(name) > 80 or not name.isprintable():
+        raise ConfigError(f"{where}.name = {name[:40]!r}: expected a name on one line of at "
+                          "most 80 printable characters (it heads a table row)")  # fmt: skip
     if not isinstance(entry.get("base"), str) or not entry["base"]:
         raise ConfigError(f"{where}.base ({name!r}): expected the entry's starting experiment "
                           "(a bundled experiment's name or a file)")  # fmt: skip
@@ -128,7 +131,9 @@ def _entry_table(shared: dict[str, Any], entry: dict[str, Any], league: str, fol
     if "uncertainty" in table:
         table["uncertainty"] = _anchored(table["uncertainty"], folder)
     table |= {
-        "name": f"{league}_{_slug(name)}",
+        # at most 30 + 1 + 30 characters: the design is named <this>_best, and an experiment's
+        # name (a folder's, a C prefix's) has 100 at most
+        "name": f"{league[:30].rstrip('._-')}_{_slug(name)[:30].rstrip('._-')}",
         "notes": entry.get("notes", f"Entry {name!r} of the league {league!r}."),
         "base": _anchored(entry["base"], folder),
         "set": {**own_set, **league_set},
@@ -167,8 +172,9 @@ def parse_league(table: dict[str, Any], *, folder: Path, default_name: str, text
     if not isinstance(table.get("set", {}), dict):
         raise ConfigError("set: expected a table of KEY = VALUE")
     name = table.get("name", default_name)
-    if not isinstance(name, str) or not name:
-        raise ConfigError(f"name = {name!r}: expected the league's name (a string)")
+    if not isinstance(name, str) or not name or len(name) > 80 or not name.isprintable():
+        raise ConfigError(f"name = {str(name)[:40]!r}: expected the league's name, a string on "
+                          "one line of at most 80 printable characters")  # fmt: skip
     shared = {k: v for k, v in table.items() if k != "entries"}
     made = [_entry_table(shared, e, _slug(name), folder, k) for k, e in enumerate(entries)]
     slugs = [e.slug.casefold() for e in made]  # "PD" and "pd": one folder where case folds
