@@ -33,10 +33,10 @@ ADDRESS = re.compile(
 )
 
 # Workers that die before finishing anything are not a chunk's fault: usually a script that
-# starts a campaign without the main guard, which every spawned worker re-runs.
+# starts a campaign without the main guard, which every worker re-runs (it imports the script).
 START_UP_DEATHS = (
     "the worker processes died 3 times before finishing any chunk. A script that runs a "
-    'campaign must do so under `if __name__ == "__main__":` (the workers are spawned and import '
+    'campaign must do so under `if __name__ == "__main__":` (every worker imports '
     "the script); otherwise see the workers' errors above (out of memory?)"
 )
 OnDone = Callable[[Chunk, list[Row]], None]
@@ -83,23 +83,59 @@ def watch_parent(parent: int) -> None:
     """In a worker: exit as soon as ``parent`` (the campaign's process) is gone.
 
     A pool's workers outlive a parent killed with SIGKILL (nothing tells them), holding memory
-    and a CPU each; a daemon thread that sees the worker re-parented ends it.
+    and a CPU each; a daemon thread that sees ``parent`` gone, or the worker re-parented (its
+    fork server exits with the campaign's process), ends it.
     """
+    started_under = os.getppid()  # the campaign's process, or the fork server
+
+    def alive() -> bool:
+        try:
+            os.kill(parent, 0)
+        except ProcessLookupError:
+            return False
+        except PermissionError:  # there, under another user: not ours, but not gone
+            return True
+        return True
 
     def watch() -> None:
-        while os.getppid() == parent:
+        while os.getppid() == started_under and alive():
             time.sleep(PARENT_POLL)
         os._exit(1)
 
     threading.Thread(target=watch, name="robustarm-watch-parent", daemon=True).start()
 
 
+def start_worker(parent: int, environment: dict[str, str]) -> None:
+    """A worker's first act: the campaign process's environment as it is now (a worker forked
+    from the fork server would have the server's, from when it started), then the watch."""
+    os.environ.clear()
+    os.environ.update(environment)
+    watch_parent(parent)
+
+
+# What a chunk needs, imported once by the fork server so that every worker forked from it
+# starts with them loaded (a spawned worker imports them itself: ~1 s of CPU each).
+PRELOAD = ["robustarm.workflows.campaign.worker", "robustarm.fast.batch", "robustarm.fast.loop"]
+
+
+def worker_context() -> multiprocessing.context.BaseContext:
+    """How local workers start: forked from a fork server where the platform has one (a fresh,
+    single-threaded process that imported :data:`PRELOAD`; one per campaign process, reused
+    by every pool it starts), else spawned. Both import the caller's main module afresh."""
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(PRELOAD)
+        return context
+    return multiprocessing.get_context("spawn")
+
+
 @dataclass(frozen=True)
 class LocalExecutor:
     """A pool of ``workers`` processes on this machine (default: every core).
 
-    Processes are started with "spawn": forking a parent that holds threads (tqdm's monitor,
-    a BLAS pool) can deadlock a child. A worker that dies breaks the pool; it is replaced and
+    Processes are forked from a fork server (:func:`worker_context`), never from the
+    campaign's process: forking a parent that holds threads (tqdm's monitor, a BLAS pool) can
+    deadlock a child. A worker that dies breaks the pool; it is replaced and
     the chunks that were running are retried, each charged one attempt (which of them killed
     the worker cannot be known).
     """
@@ -119,9 +155,11 @@ class LocalExecutor:
         return self.workers or os.cpu_count() or 1
 
     def _pool(self) -> ProcessPoolExecutor:
-        context = multiprocessing.get_context("spawn")
         return ProcessPoolExecutor(
-            self.n_workers, mp_context=context, initializer=watch_parent, initargs=(os.getpid(),)
+            self.n_workers,
+            mp_context=worker_context(),
+            initializer=start_worker,
+            initargs=(os.getpid(), dict(os.environ)),
         )
 
     def run(

@@ -76,8 +76,9 @@ def run_campaign(
 
     executor : default :class:`LocalExecutor` (every local core); progress : a tqdm bar of runs
     done with an ETA (on terminals); retries : more attempts for a failing chunk; csv : also
-    write results.csv. Local workers are spawned processes that import the caller's main
-    module, so a script must call this under ``if __name__ == "__main__":``.
+    write results.csv. Local workers are fresh processes (forked from a fork server, or
+    spawned) that import the caller's main module, so a script must call this under
+    ``if __name__ == "__main__":``.
     """
     out_dir = Path(out_dir)
     executor = executor or LocalExecutor()
