@@ -63,15 +63,19 @@ def _fit_ylabel(ax: Axes, room: float) -> int:
     return ax.get_ylabel().count("\n") + 1
 
 
-def fix_layout(fig: Figure, axes: Sequence[Axes], *, title: bool, note_lines: int) -> None:
+def fix_layout(
+    fig: Figure, axes: Sequence[Axes], *, title: bool, note_lines: int, shared_x: bool = False
+) -> None:
     """Place the stacked ``axes`` (the first with an 11 pt title when ``title``, the others
-    with a panel title each) above ``note_lines`` lines of footnote."""
+    with a panel title each, or, ``shared_x``, none and x tick labels under the last only)
+    above ``note_lines`` lines of footnote."""
     width, height = (72 * s for s in fig.get_size_inches())
     right = PAD + TEXT_SIZE  # the last x tick label reaches past the axes by half its width
     top = PAD + (11.0 * LINE + 6.0 if title else TEXT_SIZE / 2)  # the title, or half a y label
     notes = note_lines * NOTE_SIZE * LINE + (4.0 if note_lines else 0.0)
     bottom = PAD + X_BAND + notes
-    gap = X_BAND + TITLE_SIZE * LINE + 6.0 + PAD  # between panels: one's x band, the next's title
+    # between panels: one's x band and the next's title, or a margin where they share x
+    gap = 2 * PAD if shared_x else X_BAND + TITLE_SIZE * LINE + 6.0 + PAD
     panel = (height - top - bottom - gap * (len(axes) - 1)) / len(axes)
     lines = max(_fit_ylabel(ax, panel) for ax in axes)
     chars = max(_ytick_chars(ax) for ax in axes)
