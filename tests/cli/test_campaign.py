@@ -1,11 +1,11 @@
-"""``robustarm campaign`` as a user runs it: help, bad files (exit 2, clear message), summary."""
+"""``robustarm campaign`` as a user runs it: help, bad files (exit 2, clear message), summary
+(through the console script's function, in this process: :mod:`tests.cli.in_process`)."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
+
+from tests.cli.in_process import robustarm
 
 GOOD = """
 base = "seed_ct_uncertain"
@@ -18,12 +18,6 @@ type = "relative"
 target = "plant.params.m_l2"
 percent = 20
 """
-
-
-def robustarm(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "robustarm", *args], capture_output=True, text=True, timeout=300
-    )
 
 
 @pytest.mark.slow

@@ -1,31 +1,28 @@
-"""The command line end to end, as a user runs it (a subprocess per command)."""
+"""The command line end to end: every command through the console script's function, in this
+process (:mod:`tests.cli.in_process`); ``--help`` in a subprocess, as a user runs it."""
 
 from __future__ import annotations
 
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 from robustarm.metrics import METRIC_NAMES
+from tests.cli.in_process import robustarm
 
 
-def robustarm(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+def in_a_subprocess(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "robustarm", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
+        [sys.executable, "-m", "robustarm", *args], capture_output=True, text=True, timeout=300
     )
 
 
 @pytest.mark.slow
 def test_help_everywhere() -> None:
     for command in ([], ["run"], ["reproduce"], ["info"]):
-        out = robustarm(*command, "--help")
+        out = in_a_subprocess(*command, "--help")
         assert out.returncode == 0, out.stderr
         assert "usage: robustarm" in out.stdout
 

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -15,6 +13,7 @@ from robustarm.control.sliding_mode import SlidingMode
 from robustarm.control.slotine_li import split_regressor
 from robustarm.experiments import bundled_experiments
 from robustarm.workflows.run import run_experiment
+from tests.cli.in_process import robustarm
 
 
 def test_split_regressor_gives_b_a_plus_c_v_plus_g(rng) -> None:
@@ -61,10 +60,7 @@ def test_slotine_li_beats_computed_torque_on_the_wrong_model() -> None:
     assert np.all(late["seed_slotine_li"] < late["seed_ct_uncertain"])
 
 
-def _robustarm(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "robustarm", *args], capture_output=True, text=True, timeout=600
-    )
+_robustarm = robustarm  # the console script's function, in this process
 
 
 @pytest.mark.slow
