@@ -127,3 +127,18 @@ def test_theorem1_rejects_a_weak_derivative_gain_and_says_why() -> None:
     report = _theorem(ConstantGain((0.5, 0.5)))
     assert report.radius is None
     assert any("k_d1" in f and "δ_C" in f for f in report.failures)
+
+
+def test_the_states_phi_is_searched_on_stay_bounded_for_a_seven_joint_arm() -> None:
+    from robustarm.analysis.bounds import MAX_STATES, _state_samples, configuration_samples
+
+    q = configuration_samples(7, 73)  # 20,000 random configurations: 5⁷ grid points each
+    qs, dqs = _state_samples(q, 5.0)  # was 1.56e9 pairs (82 GB): `robustarm info` crashed
+    assert qs.shape == dqs.shape == (MAX_STATES, 7)
+    assert set(np.unique(dqs)) <= {-5.0, -2.5, 0.0, 2.5, 5.0}
+    assert len(np.unique(qs, axis=0)) > 0.9 * len(q)  # the configurations are all met
+    two = configuration_samples(2, 73)
+    qs2, dqs2 = _state_samples(two, 2.0)  # the seed's arm: every pair of the product, as before
+    assert len(qs2) == len(two) * 25 and len(
+        np.unique(np.column_stack([qs2, dqs2]), axis=0)
+    ) == len(qs2)

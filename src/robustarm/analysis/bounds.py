@@ -23,6 +23,9 @@ MAX_SAMPLES = 20_000
 _DIRECTIONS = 72  # unit velocity directions per plane (5°) for the norms of C(q, ·)
 
 
+MAX_STATES = 200_000  # (q, q̇) pairs for Φ of eq. 3.34 (the seed's arm: 5,329 × 25 = 133,225)
+
+
 def configuration_samples(n: int, points: int, *, seed: int = 0) -> Array:
     """(N, n) joint configurations covering the torus [−π, π)ⁿ."""
     if points**n <= MAX_SAMPLES:
@@ -140,6 +143,25 @@ def bound_rho(
     return (alpha * Q_M + B_M * Phi) / (1 - alpha), alpha * K_norm / (1 - alpha)
 
 
+def _state_samples(
+    q_samples: Array, velocity_range: float, *, seed: int = 0
+) -> tuple[Array, Array]:
+    """(q, q̇) pairs for the search of Φ: ñ = n̂ − n is quadratic in q̇, and its largest norm
+    over the velocity box is searched on a 5-point grid per joint (corners, mid-edges and
+    zero), every configuration with every grid point where that is at most MAX_STATES pairs;
+    else (5ⁿ grows fast: a 7-joint arm's 78,125 points × 20,000 configurations would be
+    82 GB) MAX_STATES pairs drawn at random from that product (seeded)."""
+    N, n = q_samples.shape
+    levels = np.linspace(-1, 1, 5) * velocity_range
+    if N * 5**n <= MAX_STATES:
+        speeds = np.array(list(itertools.product(levels, repeat=n)))
+        return np.repeat(q_samples, len(speeds), axis=0), np.tile(speeds, (N, 1))
+    rng = np.random.default_rng(seed)
+    return q_samples[rng.integers(N, size=MAX_STATES)], levels[
+        rng.integers(5, size=(MAX_STATES, n))
+    ]
+
+
 def robust_rho_design(
     plant: Model,
     model: Model,
@@ -157,11 +179,7 @@ def robust_rho_design(
     n = plant.n
     residual = np.eye(n) - np.linalg.solve(B, model.mass_matrix(q_samples))
     alpha = float(np.linalg.norm(residual, ord=2, axis=(-2, -1)).max())
-    # ñ = n̂ − n is quadratic in q̇: its largest norm over the velocity box is searched on a
-    # 5-point grid per joint (corners, mid-edges and zero).
-    speeds = np.array(list(itertools.product(np.linspace(-1, 1, 5), repeat=n))) * velocity_range
-    qs = np.repeat(q_samples, len(speeds), axis=0)
-    dqs = np.tile(speeds, (len(q_samples), 1))
+    qs, dqs = _state_samples(q_samples, velocity_range)
     Phi = float(
         np.linalg.norm(bias_forces(model, qs, dqs) - bias_forces(plant, qs, dqs), axis=-1).max()
     )

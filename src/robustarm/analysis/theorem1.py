@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import quad
 
 from robustarm.analysis.bounds import MismatchBounds
 from robustarm.control.gains import Gain, gain_bounds
@@ -39,6 +38,8 @@ def _integral_term(Kp: Gain, e: Array) -> float:
 
     def integrand(s: float) -> float:
         return float((s * e) @ Kp(s * e, zero) @ e)
+
+    from scipy.integrate import quad  # 1.2 s to import: only where a PD+ law is analysed
 
     return float(quad(integrand, 0.0, 1.0)[0])
 
