@@ -21,10 +21,12 @@ def test_the_seed_robust_law_as_c_reproduces_the_python_law(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The seed's online-ρ law with V̇ by difference and its boundary layer: the same late max
-    error to 1e-9 relative (measured: equal), from the line and from sil.json."""
+    error to 1e-9 relative (measured: equal), from the line and from sil.json. 3 s of the run
+    (ρ has risen and the layer is met by then; the 10 s comparison of the exported law with
+    the Python one is tests/export/test_export.py's, without the per-tick calls)."""
     out = tmp_path / "sil"
-    argv = ["export", "seed_adaptive_k1000_eps007", "--out", str(out), "--sil",
-            "--set", "controller.vdot_source=difference"]  # fmt: skip
+    argv = ["export", "seed_adaptive_k1000_eps007", "--out", str(out), "--sil", "--set",
+            "controller.vdot_source=difference", "--set", "simulation.t_final=3"]  # fmt: skip
     assert main(argv) == 0
     printed = capsys.readouterr().out
     found = LINE.search(printed)

@@ -49,10 +49,7 @@ def _model_section(experiment: Experiment) -> list[str]:
     q = configuration_samples(experiment.plant.n, 73)
     for label, m in (("plant", experiment.plant.model), ("controller's model", experiment.model)):
         eig = np.linalg.eigvalsh(m.mass_matrix(q))
-        # RK4 at 2 ms over the 1 s of free motion (check_model's 1 ms: 1.5 s of the 4 s
-        # `info` took for the seed's arm): a conservative model still drifts far under the
-        # 1e-6 that fails it (measured: the seed's arms 1e-12 to 3e-9), a wrong one O(1)
-        report = check_model(m, rng=rng, energy_step=2e-3)
+        report = check_model(m, rng=rng)
         failures = report.failures()
         lines += [
             "",
