@@ -26,39 +26,36 @@ fi
 .venv/bin/python -m compileall -q src >/dev/null
 LINTED="src tests examples benchmarks scripts"
 echo "== ruff (at ${SECONDS} s)" && .venv/bin/ruff check $LINTED && .venv/bin/ruff format --check $LINTED
-# mypy (one core, ~40 s from a clean clone) checks beside the tests, which keep both cores busy
-# only part of the time; its report is printed after theirs.
+# Everything after the lint runs side by side, on the machine's two cores: mypy (one core, ~40 s
+# from a clean clone), the documentation site (mkdocs, ~20 s: broken links, missing references
+# and failing figures fail the build) and the benchmark suite in its quick form (~30 s; so it
+# cannot rot; it asserts no time) start first and fill the moments the tests leave a core idle
+# (a worker waiting on a subprocess, the last test file); their reports are printed after the
+# tests'. Run one after the other, the phases took ~60 s more (2026-12-21).
 logs="$(mktemp -d)"
 .venv/bin/mypy >"$logs/mypy.txt" 2>&1 &
 mypy=$!
-trap 'kill "$mypy" 2>/dev/null || true' EXIT
-echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
-# Two workers, a test file each at a time (module fixtures are not built twice; --dist worksteal
-# measured slower: module fixtures built twice, the same loops compiled by both workers). The
-# slowest tests are listed, for whoever sizes CI next.
-echo "== pytest, mypy beside it (at ${SECONDS} s)" && .venv/bin/pytest -q -n 2 --dist loadfile --durations=15
-echo "== mypy (at ${SECONDS} s)"
-if ! wait "$mypy"; then cat "$logs/mypy.txt"; exit 1; fi
-cat "$logs/mypy.txt"
-trap - EXIT
-# The notebooks, top to bottom (nbmake; the compiled loops are cached by the tests above), the
-# benchmark suite in its quick form (so it cannot rot; it asserts no time), and the
-# documentation site, where broken links, missing references and failing figures fail the build:
-# three processes side by side, each report printed whole when all are done.
-echo "== notebooks, bench --quick and docs, side by side (at ${SECONDS} s)"
-.venv/bin/pytest -q -p no:cacheprovider --nbmake docs/notebooks >"$logs/notebooks.txt" 2>&1 &
-notebooks=$!
+MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q >"$logs/site.txt" 2>&1 &
+site=$!
 .venv/bin/robustarm bench --quick >"$logs/bench.txt" 2>&1 &
 bench=$!
-trap 'kill "$notebooks" "$bench" 2>/dev/null || true' EXIT  # one failing stops the others
-site=0
-MPLBACKEND=Agg NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict -q || site=$?
+trap 'kill "$mypy" "$site" "$bench" 2>/dev/null || true' EXIT  # one failing stops the others
+echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
+# Two workers, a test file each at a time (module fixtures are not built twice; --dist worksteal
+# measured slower: module fixtures built twice, the same loops compiled by both workers), the
+# notebooks among them (nbmake: each runs top to bottom as one test). The slowest tests are
+# listed, for whoever sizes CI next.
+echo "== pytest and the notebooks, mypy, the site and bench --quick beside them (at ${SECONDS} s)"
+.venv/bin/pytest -q -n 2 --dist loadfile --durations=15 --nbmake tests docs/notebooks
 failed=0
-wait "$notebooks" || failed=1
-echo "-- notebooks" && cat "$logs/notebooks.txt"
-wait "$bench" || failed=1
-echo "-- bench --quick" && tail -n 3 "$logs/bench.txt"
+echo "== mypy (at ${SECONDS} s)"
+wait "$mypy" || failed=1
+cat "$logs/mypy.txt"
+echo "== mkdocs build --strict (at ${SECONDS} s)"
+wait "$site" || failed=1
+cat "$logs/site.txt"
+echo "== bench --quick (at ${SECONDS} s)"
+if wait "$bench"; then tail -n 3 "$logs/bench.txt"; else cat "$logs/bench.txt"; failed=1; fi
 trap - EXIT
-if [ "$failed" != 0 ]; then cat "$logs/bench.txt"; exit 1; fi
-if [ "$site" != 0 ]; then echo "mkdocs build failed"; exit 1; fi
+if [ "$failed" != 0 ]; then echo "the check failed (above)"; exit 1; fi
 echo "== done in ${SECONDS} s"
