@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import re
 import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -23,6 +21,7 @@ from robustarm.cli import build_parser
 from robustarm.config import load_experiment
 from robustarm.experiments import bundled_experiments
 from robustarm.workflows.campaign.shipped import resolve_campaign
+from tests.cli.in_process import robustarm
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
@@ -128,9 +127,7 @@ def test_excite_prints_the_condition_numbers_the_page_gives(tmp_path: Path) -> N
     low, high = (float(v) for v in re.findall(r"[\d.]+", designed)[:2])
     argv = next(a for _, a in shown_commands() if a[0] == "excite")
     argv = [*argv[: argv.index("--out")], "--out", str(tmp_path / "traj.toml")]
-    done = subprocess.run(
-        [sys.executable, "-m", "robustarm", *argv], capture_output=True, text=True, timeout=300
-    )
+    done = robustarm(*argv)  # in this process: tests/cli/in_process.py
     assert done.returncode == 0, done.stderr
     printed = re.search(r"cond\(W_b\) = ([\d.]+) \(a plain sinusoid of the same limits: ([\d.]+)\)",
                         done.stdout)  # fmt: skip

@@ -48,19 +48,32 @@ def pseudo_inertia(body: Array) -> Array:
 
 
 def body_parameters(J: Array) -> Array:
-    """The inverse of :func:`pseudo_inertia`."""
-    sigma = J[:3, :3]
-    inertia = np.trace(sigma) * np.eye(3) - sigma
-    return np.array(
-        [J[3, 3], *J[:3, 3], inertia[0, 0], inertia[0, 1], inertia[1, 1], inertia[0, 2],
-         inertia[1, 2], inertia[2, 2]]
+    """The inverse of :func:`pseudo_inertia`, of one J (4, 4) or a stack (..., 4, 4)."""
+    sigma = J[..., :3, :3]
+    inertia = np.trace(sigma, axis1=-2, axis2=-1)[..., None, None] * np.eye(3) - sigma
+    return np.stack(
+        [J[..., 3, 3], J[..., 0, 3], J[..., 1, 3], J[..., 2, 3], inertia[..., 0, 0],
+         inertia[..., 0, 1], inertia[..., 1, 1], inertia[..., 0, 2], inertia[..., 1, 2],
+         inertia[..., 2, 2]],
+        axis=-1,
     )  # fmt: skip
 
 
+_DIAGONAL = np.arange(4)
+
+
+def _cholesky_factors(theta: Array) -> Array:
+    """L (..., 4, 4) of log-Cholesky entries θ (..., 10): exp of the first 4 on the diagonal,
+    the other 6 below it."""
+    L = np.zeros((*theta.shape[:-1], 4, 4))
+    L[..., _DIAGONAL, _DIAGONAL] = np.exp(theta[..., :4])
+    L[..., _LOWER[0], _LOWER[1]] = theta[..., 4:]
+    return L
+
+
 def _from_log_cholesky(theta: Array) -> Array:
-    L = np.diag(np.exp(theta[:4]))
-    L[_LOWER] = theta[4:]
-    return L @ L.T
+    L = _cholesky_factors(theta)
+    return L @ np.swapaxes(L, -1, -2)
 
 
 def _to_log_cholesky(J: Array) -> Array:
@@ -152,10 +165,8 @@ def tree_parametrisation(model: Any, terms: FrictionTerms) -> Parametrisation:
     nb, n = 10 * model.n, model.n
 
     def pi(theta: Array) -> Array:
-        blocks = [
-            body_parameters(_from_log_cholesky(theta[10 * j : 10 * j + 10])) for j in range(n)
-        ]
-        return np.concatenate([*blocks, theta[nb : nb + n], theta[nb + n :]])
+        blocks = body_parameters(_from_log_cholesky(theta[:nb].reshape(n, 10)))
+        return np.concatenate([blocks.ravel(), theta[nb:]])
 
     def build(theta: Array) -> Model:
         tree = model.pinocchio_model()
@@ -167,20 +178,18 @@ def tree_parametrisation(model: Any, terms: FrictionTerms) -> Parametrisation:
 
     def jacobian(theta: Array) -> Array:
         # Block-diagonal: each body's 10 parameters depend on its 10 log-Cholesky entries
-        # (dJ = dL Lᵀ + L dLᵀ, π_body linear in J); armatures and φ are themselves.
-        D = np.eye(len(pi(theta)), theta.size)
+        # (dJ = dL Lᵀ + L dLᵀ, π_body linear in J); armatures and φ are themselves. All bodies
+        # and entries at once (a loop over them was 1.2 s of the Gen3's 2.9 s fit).
+        t = theta[:nb].reshape(n, 10)
+        L = _cholesky_factors(t)[:, None]  # (n, 1, 4, 4)
+        dL = np.zeros((n, 10, 4, 4))  # ∂L/∂θ_a: one entry each
+        dL[:, _DIAGONAL, _DIAGONAL, _DIAGONAL] = np.exp(t[:, :4])
+        dL[:, 4 + np.arange(6), _LOWER[0], _LOWER[1]] = 1.0
+        dJ = dL @ np.swapaxes(L, -1, -2) + L @ np.swapaxes(dL, -1, -2)
+        blocks = np.swapaxes(body_parameters(dJ), -1, -2)  # (n, parameter, entry)
+        D = np.eye(theta.size)
         for j in range(n):
-            t = theta[10 * j : 10 * j + 10]
-            L = np.diag(np.exp(t[:4]))
-            L[_LOWER] = t[4:]
-            for a in range(10):
-                dL = np.zeros((4, 4))
-                if a < 4:
-                    dL[a, a] = np.exp(t[a])
-                else:
-                    dL[_LOWER[0][a - 4], _LOWER[1][a - 4]] = 1.0
-                dJ = dL @ L.T + L @ dL.T
-                D[10 * j : 10 * j + 10, 10 * j + a] = body_parameters(dJ)
+            D[10 * j : 10 * j + 10, 10 * j : 10 * j + 10] = blocks[j]
         return D
 
     lower = np.concatenate([np.full(nb, -np.inf), np.zeros(n), phi_lower])
