@@ -45,10 +45,10 @@ def _run_command(root: Path | None, out: Path) -> float:
 
 def bench_command(quick: bool) -> list[Row]:
     case = f"robustarm run {EXPERIMENT}, end to end with its 5 plots"
-    if quick:
+    if quick:  # the path exercised, one warm sample (it is checked, not timed, in CI)
         with tempfile.TemporaryDirectory() as tmp:
             _run_command(None, Path(tmp) / "run")
-            warm = [_run_command(None, Path(tmp) / "run") for _ in range(3)]
+            warm = [_run_command(None, Path(tmp) / "run")]
         return [_warm_row(case, warm)]
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
