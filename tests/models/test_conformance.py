@@ -31,8 +31,10 @@ def test_every_robot_and_every_family_is_a_case() -> None:
     "key", [k if k in FAST else pytest.param(k, marks=pytest.mark.slow) for k in CASES]
 )
 def test_conformance(key: str, rng: np.random.Generator) -> None:
+    """Every check; the energy over 0.5 s of free motion (most of a case's cost: 500 RK4 steps
+    of Python calls; a C that is not the Christoffel form drifts ~1e-2 in 0.2 s, below)."""
     model = CASES[key]()
-    report = check_model(model, rng=rng)
+    report = check_model(model, rng=rng, energy_duration=0.5)
     assert report.failures() == [], report
 
 
