@@ -39,22 +39,29 @@ def bench_batch(quick: bool) -> list[Row]:
 
         ts = _times(run, 2 if quick else 3)
         rate = B * (steps + 1) / float(np.median(ts))
+        law = "online ρ" if robust else "computed torque"
+        case = (f"simulate_batch, {B} perturbed two-link × {t_final:g} s, {law}, "
+                f"metrics only, {numba.get_num_threads()} threads")  # fmt: skip
+        spread = f"{B * (steps + 1) / max(ts) / 1e6:.3g}–{B * (steps + 1) / min(ts) / 1e6:.3g}"
+        if quick:  # the prange yardstick's cold compile (4 s) is the full bench's
+            skipped = "hand-written numba prange: not run with --quick"
+            rows.append(Row("2 batch", case, rate / 1e6, spread, "M steps/s", samples=ts,
+                            baseline=skipped))  # fmt: skip
+            continue
         Q = c.Q if robust else np.zeros((4, 4))
         ts_hand = _times(
             lambda theta=theta, Q=Q, robust=robust, wrong=wrong, kp=kp, kd=kd: hand.run_batch(
                 theta, wrong.theta, kp, kd, Q, 1000.0, robust, steps, 1e-3
             ),
-            2 if quick else 3,
+            3,
         )
         rate_hand = B * (steps + 1) / float(np.median(ts_hand))
-        law = "online ρ" if robust else "computed torque"
         rows.append(
             Row(
                 "2 batch",
-                f"simulate_batch, {B} perturbed two-link × {t_final:g} s, {law}, "
-                f"metrics only, {numba.get_num_threads()} threads",
+                case,
                 rate / 1e6,
-                f"{B * (steps + 1) / max(ts) / 1e6:.3g}–{B * (steps + 1) / min(ts) / 1e6:.3g}",
+                spread,
                 "M steps/s",
                 baseline="hand-written numba prange",
                 ratio=rate / rate_hand,

@@ -114,25 +114,28 @@ def bench_scara(quick: bool) -> list[Row]:
     ref = traj(t)
     refs = np.ascontiguousarray(np.stack([ref.q, ref.dq, ref.ddq]))
     args = (real.theta, wrong.theta, kp, kd, c.Q, 1000.0, True, refs, 1e-3)
-    ts_hand = _times(lambda: hand.run_numba(*args), repeats)
+    # --quick leaves the numba yardstick out: its cold compile was 7 of the quick bench's 45 s
+    # (the two-link's, 2 s, keeps the yardsticks' path exercised)
+    ts_hand = None if quick else _times(lambda: hand.run_numba(*args), repeats)
     ts_api = _times(lambda: simulate(plant, c, traj, t_final=t_final), repeats)
     numpy_steps = 1000 if quick else len(t)
     ts_np = _times(lambda: hand.run_numpy(*args[:-2], refs[:, :numpy_steps], 1e-3), 1)
     ts_np = [x * len(t) / numpy_steps for x in ts_np]
-    api, hand_m, np_m = (float(np.median(x)) for x in (ts_api, ts_hand, ts_np))
+    api, np_m = float(np.median(ts_api)), float(np.median(ts_np))
     law = "online ρ (K = 1000)"
+    if ts_hand is None:
+        to_hand = [_row("3 SCARA", f"simulate(), compiled engine, {law}, {t_final:g} s", ts_api,
+                        baseline="hand-written numba loop: not run with --quick")]  # fmt: skip
+    else:
+        hand_m = float(np.median(ts_hand))
+        to_hand = [
+            _row("3 SCARA", f"simulate(), compiled engine, {law}, {t_final:g} s", ts_api,
+                 baseline="hand-written numba loop", ratio=api / hand_m,
+                 ratio_means="simulate / hand", goal="≤ 2", met=api / hand_m <= 2),
+            _row("3 SCARA", f"hand-written numba loop, {law}", ts_hand),
+        ]  # fmt: skip
     return [
-        _row(
-            "3 SCARA",
-            f"simulate(), compiled engine, {law}, {t_final:g} s",
-            ts_api,
-            baseline="hand-written numba loop",
-            ratio=api / hand_m,
-            ratio_means="simulate / hand",
-            goal="≤ 2",
-            met=api / hand_m <= 2,
-        ),
-        _row("3 SCARA", f"hand-written numba loop, {law}", ts_hand),
+        *to_hand,
         _row(
             "3 SCARA",
             f"plain NumPy loop, {law} (scaled)",
