@@ -17,7 +17,7 @@ import numpy as np
 
 from robustarm.control.base import Controller
 from robustarm.fast.engine import logged_layout, sample_references, unpack_signals
-from robustarm.fast.packing import prepare
+from robustarm.fast.packing import prepare, run_time_entries
 from robustarm.metrics import (
     ACC_SATURATED,
     RUNNING_ROWS,
@@ -214,7 +214,10 @@ def simulate_batch(
         + float(B) * (steps + 1) * draws * 8,  # the sensors' noise tables
         "keep fewer samples (log_every, keep_series=False) or split the batch",
     )
-    varying = tuple(int(k) for k in np.flatnonzero((plant_theta != packed.plant.theta).any(0)))
+    # the plant's numbers (run_time_entries: the build single runs share) and any other entry
+    # the batch varies
+    differ = np.flatnonzero((plant_theta != packed.plant.theta).any(0))
+    varying = tuple(sorted(set(run_time_entries(packed.plant)) | {int(k) for k in differ}))
     P = np.ascontiguousarray(plant_theta[:, list(varying)], dtype=float)
     if sensors is not None:
         sensors.check_size(n)

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
-from robustarm.fast.packing import Prepared, mujoco_support, prepare
+from robustarm.fast.packing import Prepared, mujoco_support, prepare, run_time_entries
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE
 from robustarm.options import OK, divergence_message
 from robustarm.plant import Plant
@@ -115,7 +115,12 @@ def simulate_compiled(
     sensors = options.active_sensors(n)
     conditions = Conditions.of(plant, sensors, options.delay_samples)
     after = None if plant.payload_change is None else plant.payload_change.model
-    loop = compiled_loop(plant.model, controller, (), conditions, after, mujoco=mujoco)
+    varying: tuple[int, ...] = ()
+    P = np.zeros((1, 0))
+    if isinstance(packed, Prepared) and not mujoco:  # the plant's numbers read at run time
+        varying = run_time_entries(packed.plant)
+        P = np.ascontiguousarray(packed.plant.theta[list(varying)][None, :], dtype=float)
+    loop = compiled_loop(plant.model, controller, varying, conditions, after, mujoco=mujoco)
     run = None
     if mujoco:  # this run's MjData, stepped at T_s / substeps (MujocoEngine.advance)
         plant.engine.model.opt.timestep = dt_control / options.substeps
@@ -130,7 +135,7 @@ def simulate_compiled(
     acc = np.zeros((1, RUNNING_ROWS, n))
     noise = noise_table(conditions, steps, [0 if sensors is None else sensors.seed])
     outcome, _rho = loop.run(
-        np.zeros((1, 0)), x, refs, dt=float(dt_control), substeps=int(options.substeps),
+        P, x, refs, dt=float(dt_control), substeps=int(options.substeps),
         bound=float(bound), log_every=1, rows=T, late_start=0.0, tolerance=SETTLING_TOLERANCE,
         series=series, signals=signals, acc=acc, noise=noise, mujoco=run,
     )  # fmt: skip

@@ -77,6 +77,21 @@ def pack_model(model: Any) -> PackedModel | str:
     return PackedModel(type(model), np.ascontiguousarray(theta, dtype=float), fv, fs)
 
 
+def run_time_entries(packed: PackedModel) -> tuple[int, ...]:
+    """The plant's packed entries every run reads at run time instead of folding them into its
+    loop's C: a closed form's parameters, a tree's inertias and armatures. A tree's structure
+    (parents, joint types, axes, placements) stays folded, so that its taped recursions skip
+    the zeros of aligned axes and plain placements. One build then serves every plant of a
+    family's shape: a single run's, a batch's, a test suite's many arms (about a third of its
+    builds had differed only in a plant's numbers)."""
+    if packed.is_tree:
+        from robustarm.models.tree.recursions.spatial import H_ARMATURE, H_INERTIA, H_N
+
+        header = packed.theta
+        return tuple(range(int(header[H_INERTIA]), int(header[H_ARMATURE]) + int(header[H_N])))
+    return tuple(range(packed.theta.size))
+
+
 def law_without_c(controller: Controller) -> str | None:
     """Why ``controller``'s law has no C (hand-written or taped from its Python), or None."""
     from robustarm.codegen.laws import no_c
@@ -172,4 +187,5 @@ __all__ = [
     "mujoco_support",
     "pack_model",
     "prepare",
+    "run_time_entries",
 ]
