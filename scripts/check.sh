@@ -43,10 +43,11 @@ trap 'kill "$mypy" "$site" "$bench" 2>/dev/null || true' EXIT  # one failing sto
 echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
 # Two workers, a test file each at a time (module fixtures are not built twice; --dist worksteal
 # measured slower: module fixtures built twice, the same loops compiled by both workers), the
-# notebooks among them (nbmake: each runs top to bottom as one test). The slowest tests are
-# listed, for whoever sizes CI next.
+# notebooks among them (nbmake: each runs top to bottom as one test), first: files are handed
+# out in the order given, and the Gen3 road's 20 s notebook last left a worker alone at the
+# end. The slowest tests are listed, for whoever sizes CI next.
 echo "== pytest and the notebooks, mypy, the site and bench --quick beside them (at ${SECONDS} s)"
-.venv/bin/pytest -q -n 2 --dist loadfile --durations=15 --nbmake tests docs/notebooks
+.venv/bin/pytest -q -n 2 --dist loadfile --durations=15 --nbmake docs/notebooks tests
 failed=0
 echo "== mypy (at ${SECONDS} s)"
 wait "$mypy" || failed=1
