@@ -73,15 +73,15 @@ def _load(args: argparse.Namespace) -> ExperimentConfig:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from robustarm.output.folders import atomic_folder, check_replaceable
-
-    config = _load(args)  # a bad file is refused before the simulation and plots are imported
-    check_replaceable(
-        args.out, kind="run", force=args.force
-    )  # before minutes of simulation, not after
     from robustarm.output.plots.workers import plotting
 
-    # Forked now, the plot worker imports matplotlib while this process builds and simulates.
+    # Forked first, the plot worker imports matplotlib while this process reads the file (0.3 s),
+    # builds and simulates; a refused file or folder stops it at once (plotting's block).
     with plotting() as plotter:
+        config = _load(args)
+        check_replaceable(
+            args.out, kind="run", force=args.force
+        )  # before minutes of simulation, not after
         import numpy as np
 
         from robustarm.output.progress import progress_bar

@@ -70,8 +70,24 @@ def plotting() -> Iterator[ProcessPoolExecutor | None]:
     if plotter is None:
         yield None
         return
-    with plotter:
+    try:
         yield plotter
+    except BaseException:
+        # Refused input, an error, Ctrl-C: nothing more to draw, and the worker may still be
+        # importing matplotlib (0.6 s) — it is stopped, not waited for.
+        stop(plotter)
+        raise
+    plotter.shutdown(wait=True)
+
+
+def stop(plotter: ProcessPoolExecutor) -> None:
+    """End the worker now: its jobs cancelled, its process terminated and reaped."""
+    processes = list(getattr(plotter, "_processes", {}).values())  # the pool's own processes
+    plotter.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join()
 
 
 def _draw(jobs: list[Job]) -> None:
