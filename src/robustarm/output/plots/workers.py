@@ -1,8 +1,9 @@
 """A run's plots, drawn by a worker process forked before the run starts.
 
 matplotlib's import (about 0.55 s here) costs more than simulating a 10 s run.
-:func:`start_plotter` forks the worker as soon as a command knows it will draw, so it imports
-matplotlib while the run is built and simulated; :func:`plots_drawn` then hands it the plots
+:func:`start_plotter` forks the worker as soon as a command knows it will draw (``run``: before
+it reads the experiment file; a refused file stops the worker at once), so it imports
+matplotlib while the file is read and the run is built and simulated; :func:`plots_drawn` then hands it the plots
 while the run's other files are written, and the worker forks once more to draw half of them in
 a copy of itself, which starts with matplotlib imported. The process that simulates never
 imports matplotlib. Measured on 2 cores (warm ``robustarm run seed_adaptive_k1000``, end to
