@@ -1,4 +1,4 @@
-"""docs/getting-started.md, followed literally in a fresh clone (slow: a cold numba compile).
+"""docs/getting-started.md, followed literally in a fresh clone (slow: an install and three runs).
 
 Every ```bash block of the page runs, in order, as written, in one shell from the root of a
 fresh ``git clone`` of this repository. What the test arranges around the commands, and why:
@@ -11,8 +11,10 @@ fresh ``git clone`` of this repository. What the test arranges around the comman
   environment, as scripts/check.sh's install does), so the step takes seconds instead of
   minutes of downloads. The page's commands allow this because they create the venv in place
   and install ``.``; nothing on the page is changed.
-* The numba cache is the clone's own (the package is installed afresh), so the first run
-  compiles its loop: about 1.5 minutes on two loaded cores.
+* The compiled loops' cache is the user's (``$ROBUSTARM_CACHE`` or ``~/.cache/robustarm``, as
+  for any command): a loop is named by the generator's sources, which the fresh install has
+  byte for byte, so what the suite built is found; otherwise the first run compiles it (a
+  second or so).
 * The ```text blocks (the README's full reproduction and ``scripts/check.sh``) are not run: the
   second is the suite this test is part of; the first is timed in docs/figures.md.
 """
