@@ -52,7 +52,8 @@ def test_ctrl_c_says_one_line_and_leaves_no_half_written_folder(
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
-        time.sleep(6)
+        # well past the imports and the file (~0.5 s idle, ~2 s under CI's load), mid-work
+        time.sleep(4)
         os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C sends: the whole group
         _, err = process.communicate(timeout=60)
     finally:
