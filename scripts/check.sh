@@ -25,7 +25,11 @@ fi
 # sources again on import: 0.8 s of each CLI test's and campaign worker's start.
 .venv/bin/python -m compileall -q src >/dev/null
 LINTED="src tests examples benchmarks scripts"
-echo "== ruff (at ${SECONDS} s)" && .venv/bin/ruff check $LINTED && .venv/bin/ruff format --check $LINTED
+# One command a line: under `set -e` a failing command that is not the last of an && list
+# does not stop the script (ruff's findings were printed and the check went on, green).
+echo "== ruff (at ${SECONDS} s)"
+.venv/bin/ruff check $LINTED
+.venv/bin/ruff format --check $LINTED
 # Everything after the lint runs side by side, on the machine's two cores: mypy (one core, ~40 s
 # from a clean clone), the documentation site (mkdocs, ~20 s: broken links, missing references
 # and failing figures fail the build) and the benchmark suite in its quick form (~30 s; so it
@@ -40,7 +44,8 @@ site=$!
 .venv/bin/robustarm bench --quick >"$logs/bench.txt" 2>&1 &
 bench=$!
 trap 'kill "$mypy" "$site" "$bench" 2>/dev/null || true' EXIT  # one failing stops the others
-echo "== import layers (at ${SECONDS} s)" && .venv/bin/lint-imports
+echo "== import layers (at ${SECONDS} s)"
+.venv/bin/lint-imports
 # Two workers, a test file each at a time (module fixtures are not built twice; --dist worksteal
 # measured slower: module fixtures built twice, the same loops compiled by both workers), the
 # notebooks among them (nbmake: each runs top to bottom as one test), first: files are handed

@@ -3,13 +3,13 @@
 matplotlib's import (about 0.55 s here) costs more than simulating a 10 s run.
 :func:`start_plotter` forks the worker as soon as a command knows it will draw (``run``: before
 it reads the experiment file; a refused file stops the worker at once), so it imports
-matplotlib while the file is read and the run is built and simulated; :func:`plots_drawn` then hands it the plots
-while the run's other files are written, and the worker forks once more to draw half of them in
-a copy of itself, which starts with matplotlib imported. The process that simulates never
-imports matplotlib. Measured on 2 cores (warm ``robustarm run seed_adaptive_k1000``, end to
-end): 1.55-1.99 s, against 2.1-2.4 s with two workers that each import matplotlib (competing
-with the run for the cores) and 3.2-3.4 s drawing after the run. Without fork or a second core
-the plots are drawn in-process.
+matplotlib while the file is read and the run is built and simulated; :func:`plots_drawn` then
+hands it the plots while the run's other files are written, and the worker forks once more to
+draw half of them in a copy of itself, which starts with matplotlib imported. The process that
+simulates never imports matplotlib. Measured on 2 cores (warm ``robustarm run
+seed_adaptive_k1000``, end to end): 1.55-1.99 s, against 2.1-2.4 s with two workers that each
+import matplotlib (competing with the run for the cores) and 3.2-3.4 s drawing after the run.
+Without fork or a second core the plots are drawn in-process.
 """
 
 from __future__ import annotations
@@ -83,7 +83,8 @@ def plotting() -> Iterator[ProcessPoolExecutor | None]:
 
 def stop(plotter: ProcessPoolExecutor) -> None:
     """End the worker now: its jobs cancelled, its process terminated and reaped."""
-    processes = list(getattr(plotter, "_processes", {}).values())  # the pool's own processes
+    # the pool's own processes (ProcessPoolExecutor says how to end them only from Python 3.14)
+    processes = list(getattr(plotter, "_processes", {}).values())
     plotter.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         process.terminate()
