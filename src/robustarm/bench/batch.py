@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from robustarm.bench.common import Row, _times
@@ -43,10 +45,10 @@ def bench_batch(quick: bool) -> list[Row]:
         case = (f"simulate_batch, {B} perturbed two-link × {t_final:g} s, {law}, "
                 f"metrics only, {numba.get_num_threads()} threads")  # fmt: skip
         spread = f"{B * (steps + 1) / max(ts) / 1e6:.3g}–{B * (steps + 1) / min(ts) / 1e6:.3g}"
+        row = Row("2 batch", case, rate / 1e6, spread, "M steps/s", samples=ts,
+                  baseline="hand-written numba prange: not run with --quick")  # fmt: skip
         if quick:  # the prange yardstick's cold compile (4 s) is the full bench's
-            skipped = "hand-written numba prange: not run with --quick"
-            rows.append(Row("2 batch", case, rate / 1e6, spread, "M steps/s", samples=ts,
-                            baseline=skipped))  # fmt: skip
+            rows.append(row)
             continue
         Q = c.Q if robust else np.zeros((4, 4))
         ts_hand = _times(
@@ -57,18 +59,13 @@ def bench_batch(quick: bool) -> list[Row]:
         )
         rate_hand = B * (steps + 1) / float(np.median(ts_hand))
         rows.append(
-            Row(
-                "2 batch",
-                case,
-                rate / 1e6,
-                spread,
-                "M steps/s",
+            dataclasses.replace(
+                row,
                 baseline="hand-written numba prange",
                 ratio=rate / rate_hand,
                 ratio_means="rate / hand rate",
                 goal="≥ 1.0× the hand rate",  # #25's target (#13's ≥ 0.8× before it)
                 met=rate / rate_hand >= 1.0,
-                samples=ts,
             )
         )
         rows.append(

@@ -123,15 +123,15 @@ def bench_scara(quick: bool) -> list[Row]:
     ts_np = [x * len(t) / numpy_steps for x in ts_np]
     api, np_m = float(np.median(ts_api)), float(np.median(ts_np))
     law = "online ρ (K = 1000)"
+    case = f"simulate(), compiled engine, {law}, {t_final:g} s"
     if ts_hand is None:
-        to_hand = [_row("3 SCARA", f"simulate(), compiled engine, {law}, {t_final:g} s", ts_api,
+        to_hand = [_row("3 SCARA", case, ts_api,
                         baseline="hand-written numba loop: not run with --quick")]  # fmt: skip
     else:
-        hand_m = float(np.median(ts_hand))
+        ratio = api / float(np.median(ts_hand))
         to_hand = [
-            _row("3 SCARA", f"simulate(), compiled engine, {law}, {t_final:g} s", ts_api,
-                 baseline="hand-written numba loop", ratio=api / hand_m,
-                 ratio_means="simulate / hand", goal="≤ 2", met=api / hand_m <= 2),
+            _row("3 SCARA", case, ts_api, baseline="hand-written numba loop", ratio=ratio,
+                 ratio_means="simulate / hand", goal="≤ 2", met=ratio <= 2),
             _row("3 SCARA", f"hand-written numba loop, {law}", ts_hand),
         ]  # fmt: skip
     return [
