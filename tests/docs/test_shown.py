@@ -107,7 +107,9 @@ def test_no_page_installs_an_extra_from_pypi() -> None:
 
 
 def _quick_start_row(page: Path) -> str:
-    rows = [r for r in page.read_text(encoding="utf-8").splitlines() if "first Quick-start" in r]
+    # the row whose first cell names the command (other rows may mention it in their text)
+    lines = page.read_text(encoding="utf-8").splitlines()
+    rows = [r for r in lines if r.startswith("| the first Quick-start command")]
     assert len(rows) == 1, page
     return rows[0].split("|")[2].strip()
 
