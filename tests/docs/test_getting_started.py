@@ -7,7 +7,7 @@ fresh ``git clone`` of this repository. What the test arranges around the comman
   reusing this environment's packages: before it, the clone's ``.venv`` gets a ``.pth`` naming
   a folder of links to the running environment's installed packages (robustarm and pip left
   out). pip then installs robustarm from the clone, non-editable, and finds every dependency
-  already there: it fetches only the build backend (setuptools, into its isolated build
+  already there: it fetches only the build backend (flit_core, into its isolated build
   environment, as scripts/check.sh's install does), so the step takes seconds instead of
   minutes of downloads. The page's commands allow this because they create the venv in place
   and install ``.``; nothing on the page is changed.
@@ -61,6 +61,13 @@ def _installed_packages_without_robustarm(target: Path) -> Path:
     return target
 
 
+def _package_files(folder: Path) -> set[Path]:
+    """The files of a package folder (src/robustarm of a clone, or an installed robustarm),
+    relative to it, bytecode left out."""
+    return {p.relative_to(folder) for p in folder.rglob("*")
+            if p.is_file() and "__pycache__" not in p.parts}  # fmt: skip
+
+
 @pytest.mark.slow
 def test_getting_started_commands_work_in_a_fresh_clone(tmp_path: Path) -> None:
     if shutil.which("git") is None or shutil.which("python3") is None:
@@ -93,6 +100,12 @@ def test_getting_started_commands_work_in_a_fresh_clone(tmp_path: Path) -> None:
         capture_output=True, text=True, env=env, check=True,
     ).stdout  # fmt: skip
     assert str(clone / ".venv") in installed  # the clone's install, not this environment's
+    # the installed copy holds every file of the package folder (the shipped leagues had been
+    # left out of it once, by a package-data list that named the other folders)
+    package = Path(installed.strip()).parent
+    shipped = _package_files(clone / "src" / "robustarm")
+    missing = shipped - _package_files(package)
+    assert len(shipped) > 200 and not missing, missing
     first = clone / "runs" / "first"
     for name in ("config.toml", "series.npz", "metrics.json", "error.png", "rho.png"):
         assert (first / name).is_file(), name
