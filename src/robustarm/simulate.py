@@ -159,11 +159,11 @@ def simulate(
     sensors : what the controller reads instead of the true q, q̇ (default: the true state);
     delay_samples : 0, or 1 for a controller that runs one sample late (the torque computed at
     t_k is applied over [t_{k+1}, t_{k+2}); zero torque over the first period). Both, and the
-    plant's actuator limits, disturbance and payload change, run in the reference loop only:
-    ``"auto"`` takes it and ``"compiled"`` raises. ``Result.q, dq`` stay the true state and
-    ``Result.tau`` the applied torque; the loop adds ``q_measured``/``dq_measured`` (sensors),
-    ``tau_command`` (the controller's output; with a delay or actuator limits), ``saturated``
-    (1.0 where the limits changed the torque reaching the drive, per joint) and
+    plant's actuator limits, disturbance and payload change, run in the compiled loop as in the
+    reference loop (MuJoCo plants: no payload change compiled). ``Result.q, dq`` stay the true
+    state and ``Result.tau`` the applied torque; the loop adds ``q_measured``/``dq_measured``
+    (sensors), ``tau_command`` (the controller's output; with a delay or actuator limits),
+    ``saturated`` (1.0 where the limits changed the torque reaching the drive, per joint) and
     ``tau_disturbance`` (τ_d(t_k)) to ``Result.signals``.
     """
     options = SimulationOptions(

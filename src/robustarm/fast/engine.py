@@ -7,6 +7,7 @@ Which plants and controllers it takes: :mod:`robustarm.fast.packing`; the loop i
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -74,9 +75,9 @@ def unpack_signals(
     out: dict[str, Array] = {}
     start = 0
     for name, shape in layout:
-        size = int(np.prod(shape))
+        size = math.prod(shape)
         block = signals[..., start : start + size, :stop]  # (..., size, T)
-        out[name] = np.moveaxis(block, -2, -1).reshape((*lead, block.shape[-1], *shape))
+        out[name] = block.swapaxes(-2, -1).reshape((*lead, block.shape[-1], *shape))
         start += size
     return out
 
