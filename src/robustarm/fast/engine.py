@@ -138,7 +138,7 @@ def simulate_compiled(
     outcome, _rho = loop.run(
         P, x, refs, dt=float(dt_control), substeps=int(options.substeps),
         bound=float(bound), log_every=1, rows=T, late_start=0.0, tolerance=SETTLING_TOLERANCE,
-        series=series, signals=signals, acc=acc, noise=noise, mujoco=run,
+        series=series, signals=signals, acc=acc, noise=noise, mujoco=run, metrics=False,
     )  # fmt: skip
     status, k = divmod(int(outcome[0]), steps + 1)
     stop = k + 1

@@ -68,14 +68,17 @@ class CompiledLoop:
     def run(self, P: Array, x: Array, refs: Array, *, dt: float, substeps: int, bound: float,
             log_every: int, rows: int, late_start: float, tolerance: float, series: Array,
             signals: Array, acc: Array, threads: int = 1, noise: Array | None = None,
-            mujoco: tuple[Any, Any] | None = None) -> tuple[Index, Array]:  # fmt: skip
+            mujoco: tuple[Any, Any] | None = None,
+            metrics: bool = True) -> tuple[Index, Array]:  # fmt: skip
         """Run every row of the batch; (outcome, rho_final) per run. The arrays are C-ordered
         float64: P (B, len(varying)), x (B, 2n) overwritten with the last states, refs
         (3, steps + 1, n), series (B, 3, rows, n), signals (B, log_size, rows), acc
         (B, RUNNING_ROWS, n), noise (B, steps + 1, columns) the sensors' draws
         (:func:`~robustarm.fast.conditions.noise_table`; None without noisy sensors); mujoco:
-        (mjModel, mjData) per run (``mujoco``'s objects) where MuJoCo steps the plant. Threads
-        split the batch; ctypes lets go of the GIL meanwhile."""
+        (mjModel, mjData) per run (``mujoco``'s objects) where MuJoCo steps the plant;
+        ``metrics``: the running metrics accumulated into ``acc`` (a single run's Result
+        computes its own from the series: the loop skips them). Threads split the batch;
+        ctypes lets go of the GIL meanwhile."""
         B = x.shape[0]
         steps = refs.shape[1] - 1
         outcome = np.zeros(B, dtype=np.int64)
@@ -105,7 +108,8 @@ class CompiledLoop:
                 D(bound), L(log_every), L(rows), D(late_start), D(tolerance),
                 pointer(series.ctypes.data), pointer(signals.ctypes.data),
                 pointer(acc.ctypes.data), pointer(outcome.ctypes.data),
-                pointer(rho_final.ctypes.data), ctypes.c_int(1), pointer(noise.ctypes.data),
+                pointer(rho_final.ctypes.data), ctypes.c_int(int(metrics)),
+                pointer(noise.ctypes.data),
                 models, datas,
             )  # fmt: skip
 
