@@ -35,6 +35,25 @@ def _times(fn: Callable[[], Any], repeats: int) -> list[float]:
     return out
 
 
+def _paired_times(
+    fn: Callable[[], Any], baseline: Callable[[], Any], repeats: int
+) -> tuple[list[float], list[float], float]:
+    """``fn``'s and ``baseline``'s times taken in alternation, and the median of the pairs'
+    ratios: this machine's speed drifts by up to 1.4× within minutes (2026-12-21), and times
+    taken one block after the other carry that drift into their ratio; a pair shares it."""
+    fn()
+    baseline()
+    ours, theirs = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        middle = time.perf_counter()
+        baseline()
+        ours.append(middle - start)
+        theirs.append(time.perf_counter() - middle)
+    return ours, theirs, float(np.median(np.array(ours) / np.array(theirs)))
+
+
 def _spread(ts: list[float], scale: float = 1e3) -> str:
     return f"{min(ts) * scale:.3g}–{max(ts) * scale:.3g}"
 

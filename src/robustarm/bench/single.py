@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robustarm.bench.common import Row, _row, _times
+from robustarm.bench.common import Row, _paired_times, _row, _times
 
 # -- target 1 and 3: one run through the public API ----------------------------------------------
 
@@ -40,9 +40,9 @@ def bench_two_link(quick: bool) -> list[Row]:
         plant, c, wrong, kp, kd = two_link_setup(robust)
         Q = c.Q if robust else np.zeros((4, 4))
         args = (plant.model.theta, wrong.theta, kp, kd, Q, 1000.0, robust, steps, 1e-3)
-        ts_hand = _times(lambda args=args: hand.run_numba(*args), repeats)
-        ts_api = _times(
+        ts_api, ts_hand, paired = _paired_times(
             lambda c=c, plant=plant: simulate(plant, c, seed_reference(), t_final=t_final),
+            lambda args=args: hand.run_numba(*args),
             repeats,
         )
         numpy_t = 1.0 if quick else t_final  # the NumPy loop is slow: time a shorter run
@@ -56,7 +56,7 @@ def bench_two_link(quick: bool) -> list[Row]:
             1,
         )
         ts_ref = [t * t_final / numpy_t for t in ts_ref]
-        api, hand_m = float(np.median(ts_api)), float(np.median(ts_hand))
+        api = float(np.median(ts_api))
         np_m = float(np.median(ts_np_scaled))
         target = "1 two-link" if robust else "1 two-link (CT)"
         rows += [
@@ -65,10 +65,10 @@ def bench_two_link(quick: bool) -> list[Row]:
                 f"simulate(), compiled engine, {law}, {t_final:g} s",
                 ts_api,
                 baseline="hand-written numba loop",
-                ratio=api / hand_m,
-                ratio_means="simulate / hand",
+                ratio=paired,
+                ratio_means="simulate / hand, the median of alternated pairs",
                 goal="≤ 1.0" if robust else "",  # #25's target (#13's ≤ 1.5 before it)
-                met=(api / hand_m <= 1.0) if robust else None,
+                met=(paired <= 1.0) if robust else None,
             ),
             _row(target, f"hand-written numba loop, {law}", ts_hand),
             _row(
