@@ -75,6 +75,31 @@ def test_christoffel_constant_matches_a_direct_search(rng) -> None:
     assert kc.max_symbol == pytest.approx(26.0, rel=1e-3)
 
 
+@pytest.mark.parametrize("n", [2, 3, 7])
+def test_the_pruned_norm_search_finds_the_largest_spectral_norm(n: int, rng) -> None:
+    """_max_bilinear_norm solves only the matrices whose Frobenius norm could beat the best
+    found: it must give the maximum of every matrix's SVD norm (the search it replaced)."""
+    from robustarm.analysis import bounds
+
+    directions = bounds._unit_directions(n)
+
+    def every(c: np.ndarray) -> float:
+        C = np.einsum("sijk,mk->smij", c, directions)
+        return float(np.linalg.norm(C, ord=2, axis=(-2, -1)).max())
+
+    c = rng.standard_normal((bounds.CHUNK + 7, n, n, n)) * rng.uniform(0.1, 3.0, (1, n, n, n))
+    assert bounds._max_bilinear_norm(c) == pytest.approx(every(c), rel=1e-12)
+    # Thousands of matrices with a larger Frobenius norm than the maximizer's (C(v) = (Σv) I:
+    # ‖·‖_F = √n ‖·‖₂) and, in the last block, one rank-one C(v) = 1.2 √n v₁ e₁e₁ᵀ whose
+    # spectral norm beats theirs: a search that stopped at the largest Frobenius norms misses it.
+    spread = np.broadcast_to(np.eye(n)[:, :, None], (2 * bounds.CHUNK, n, n, n)).copy()
+    spread[-1] = 0.0
+    spread[-1, 0, 0, 0] = 1.2 * np.sqrt(n)
+    found = bounds._max_bilinear_norm(spread)
+    assert found == pytest.approx(every(spread), rel=1e-12)
+    assert found == pytest.approx(1.2 * np.sqrt(n), rel=1e-12)
+
+
 @pytest.mark.slow
 def test_mismatch_bounds_for_a_payload_error() -> None:
     plant, model = TwoLinkArm().with_payload(1.0), TwoLinkArm().with_payload(0.5)

@@ -45,22 +45,31 @@ def _unit_directions(n: int, *, seed: int = 0) -> Array:
 
 
 CHUNK = 1_000  # configurations per block of _max_bilinear_norm (its matrices: ~60 MB for n = 7)
+_EXACT = 4_096  # matrices per exact eigenvalue call
 
 
 def _max_bilinear_norm(c_ijk: Array) -> float:
     """max over samples and unit v of ‖Σ_k c_··k v_k‖₂ for symbols (N, n, n, n).
 
-    ‖A‖₂² is the largest eigenvalue of AᵀA: the symmetric eigensolver on the Gram matrices
-    gives the norms to ~1e-15 relative of the SVD's in two thirds of its time, and blocks of
-    :data:`CHUNK` configurations keep the N·M matrices (2.9 million of them, 1.2 GB, for a
-    7-joint arm's 20,000 configurations × 147 directions) out of memory at once."""
+    Of the N·M matrices A (2.9 million, 1.2 GB, for a 7-joint arm's 20,000 configurations × 147
+    directions: built in blocks of :data:`CHUNK` configurations), only those that may hold the
+    maximum are solved: ‖A‖₂² ≤ ‖A‖_F², so in descending order of ‖A‖_F² the search stops where
+    that falls to the largest ‖A‖₂² found, exactly (``robustarm info panda_robust`` 73 → 19 s
+    with the same figures; ‖A‖₂² is the largest eigenvalue of AᵀA, to ~1e-15 of the SVD's)."""
     directions = _unit_directions(c_ijk.shape[-1])
-    largest = 0.0
+    best = 0.0
     for start in range(0, len(c_ijk), CHUNK):
-        C = np.einsum("sijk,mk->smij", c_ijk[start : start + CHUNK], directions)
-        gram = np.einsum("smji,smjk->smik", C, C)
-        largest = max(largest, float(np.linalg.eigvalsh(gram)[..., -1].max()))
-    return float(np.sqrt(largest))
+        C = np.matmul(c_ijk[start : start + CHUNK], directions.T)  # (s, i, j, m)
+        C = np.moveaxis(C, -1, 1).reshape(-1, *c_ijk.shape[-2:])  # (s·m, i, j)
+        frobenius = np.einsum("aij,aij->a", C, C)
+        order = np.argsort(frobenius)[::-1]
+        for first in range(0, len(order), _EXACT):
+            block = order[first : first + _EXACT]
+            if frobenius[block[0]] <= best:
+                break
+            A = C[block]
+            best = max(best, float(np.linalg.eigvalsh(np.swapaxes(A, -1, -2) @ A)[:, -1].max()))
+    return float(np.sqrt(best))
 
 
 @dataclass(frozen=True)
