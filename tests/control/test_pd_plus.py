@@ -98,6 +98,15 @@ def test_the_pruned_norm_search_finds_the_largest_spectral_norm(n: int, rng) -> 
     found = bounds._max_bilinear_norm(spread)
     assert found == pytest.approx(every(spread), rel=1e-12)
     assert found == pytest.approx(1.2 * np.sqrt(n), rel=1e-12)
+    # tiny and huge symbols (the Gram matrices square them) and a broken model's
+    for scale in (1e-170, 1e160):
+        assert bounds._max_bilinear_norm(c * scale) == pytest.approx(every(c) * scale, rel=1e-12)
+    assert bounds._max_bilinear_norm(np.zeros((3, n, n, n))) == 0.0
+    broken = c.copy()
+    broken[-1, 0, 0, 0] = np.nan  # in the last block: a block's other matrices must not hide it
+    assert np.isnan(bounds._max_bilinear_norm(broken))
+    broken[-1, 0, 0, 0] = np.inf
+    assert np.isnan(bounds._max_bilinear_norm(broken))
 
 
 @pytest.mark.slow

@@ -56,6 +56,14 @@ def _max_bilinear_norm(c_ijk: Array) -> float:
     maximum are solved: ‖A‖₂² ≤ ‖A‖_F², so in descending order of ‖A‖_F² the search stops where
     that falls to the largest ‖A‖₂² found, exactly (``robustarm info panda_robust`` 73 → 19 s
     with the same figures; ‖A‖₂² is the largest eigenvalue of AᵀA, to ~1e-15 of the SVD's)."""
+    if not np.isfinite(c_ijk).all():
+        return float("nan")  # a broken model's symbols: said as nan, never a smaller bound
+    # Scaled to a largest entry of 1 first: squaring for the Gram matrices neither underflows
+    # nor overflows (symbols of 1e-170 or 1e160 would give 0).
+    scale = float(np.abs(c_ijk).max(initial=0.0))
+    if scale == 0.0:
+        return 0.0
+    c_ijk = c_ijk / scale
     directions = _unit_directions(c_ijk.shape[-1])
     best = 0.0
     for start in range(0, len(c_ijk), CHUNK):
@@ -69,7 +77,7 @@ def _max_bilinear_norm(c_ijk: Array) -> float:
                 break
             A = C[block]
             best = max(best, float(np.linalg.eigvalsh(np.swapaxes(A, -1, -2) @ A)[:, -1].max()))
-    return float(np.sqrt(best))
+    return scale * float(np.sqrt(best))
 
 
 @dataclass(frozen=True)
