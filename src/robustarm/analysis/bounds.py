@@ -21,9 +21,9 @@ from robustarm.types import Array
 
 MAX_SAMPLES = 20_000
 _DIRECTIONS = 72  # unit velocity directions per plane (5°) for the norms of C(q, ·)
-
-
 MAX_STATES = 200_000  # (q, q̇) pairs for Φ of eq. 3.34 (the seed's arm: 5,329 × 25 = 133,225)
+CHUNK = 1_000  # configurations per block of _max_bilinear_norm (its matrices: ~60 MB for n = 7)
+_EXACT = 4_096  # matrices per exact eigenvalue call of _max_bilinear_norm
 
 
 def configuration_samples(n: int, points: int, *, seed: int = 0) -> Array:
@@ -42,10 +42,6 @@ def _unit_directions(n: int, *, seed: int = 0) -> Array:
     v = np.random.default_rng(seed).standard_normal((20 * n, n))
     v = np.vstack([np.eye(n), v])
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
-CHUNK = 1_000  # configurations per block of _max_bilinear_norm (its matrices: ~60 MB for n = 7)
-_EXACT = 4_096  # matrices per exact eigenvalue call
 
 
 def _max_bilinear_norm(c_ijk: Array) -> float:

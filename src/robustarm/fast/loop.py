@@ -185,7 +185,7 @@ def _describe(obj: Any, out: list[bytes], depth: int = 0) -> None:
 
     It runs on every simulate (the loop's name in this process): the checks are ordered by
     how often they match (floats and dataclasses first) and a dataclass's fields are read once
-    per class, 280 → 100 µs for the seed's robust law (a tenth of a 10 s run's Python)."""
+    per class, 280 → 130 µs for the seed's robust law (a tenth of a 10 s run's Python)."""
     if depth > 40:
         raise ValueError("too deep to describe")
     kind: type = type(obj)
