@@ -6,6 +6,9 @@ One function, whatever the family::
     static void plant_forward(const double *plant_p, const double q[N], const double dq[N],
                               const double tau[N], double ddq[N]);
 
+and, where q̈ comes by a solve (closed forms, chains), ``plant_terms`` (B and n at a state):
+the loop computes them once at a sample's true state for the two q̈ it needs there.
+
 ``plant_p`` holds the plant's parameters that a batch varies (one row per run), so a campaign of
 perturbed plants is one compiled loop fed different rows; what no run varies is folded into
 the code as literals. Per family:
@@ -83,22 +86,38 @@ SOLVE = """static void plant_solve(const double B[N * N], double x[N])
 #endif
 }"""
 
-FORWARD_BY_SOLVE = """static void plant_forward(const double *plant_p, const double q[N],
-    const double dq[N], const double tau[N], double ddq[N])
+FORWARD_BY_SOLVE = """static void plant_terms(const double *plant_p, const double q[N],
+    const double dq[N], double B[N * N], double nb[N])
 {
-    /* q̈ = B⁻¹(τ − (C q̇ + F + g)), the sums in the order of models.base */
-    double B[N * N], C[N * N], g[N], f[N];
+    /* B(q) and n = C q̇ + F + g, the sums in the order of models.base. The state is read
+       into locals first: B and n may be any memory, and a q that might alias them would be
+       read again after each store (no sincos for cos q and sin q then: 8 % slower, measured) */
+    double C[N * N], g[N], f[N], qs[N], dqs[N];
     int i, j;
     (void)plant_p;
-    plant_mass(plant_p, q, B);
-    plant_coriolis(plant_p, q, dq, C);
-    plant_gravity(plant_p, q, g);
-    plant_friction(dq, f);
+    for (i = 0; i < N; ++i) {
+        qs[i] = q[i];
+        dqs[i] = dq[i];
+    }
+    plant_mass(plant_p, qs, B);
+    plant_coriolis(plant_p, qs, dqs, C);
+    plant_gravity(plant_p, qs, g);
+    plant_friction(dqs, f);
     for (i = 0; i < N; ++i) {
         double s = 0.0;
-        for (j = 0; j < N; ++j) s += C[i * N + j] * dq[j];
-        ddq[i] = tau[i] - ((s + f[i]) + g[i]);
+        for (j = 0; j < N; ++j) s += C[i * N + j] * dqs[j];
+        nb[i] = (s + f[i]) + g[i];
     }
+}
+
+static void plant_forward(const double *plant_p, const double q[N],
+    const double dq[N], const double tau[N], double ddq[N])
+{
+    /* q̈ = B⁻¹(τ − n) */
+    double B[N * N], nb[N];
+    int i;
+    plant_terms(plant_p, q, dq, B, nb);
+    for (i = 0; i < N; ++i) ddq[i] = tau[i] - nb[i];
     plant_solve(B, ddq);
 }"""
 
@@ -219,7 +238,7 @@ def plant_code(model: Any, varying: tuple[int, ...] = (), *, prefix: str = "plan
         code = _tree(model, varying)
     if prefix == "plant":
         return code
-    text = re.sub(r"\bplant_(mass|coriolis|gravity|friction|solve|forward|aba)\b",
+    text = re.sub(r"\bplant_(mass|coriolis|gravity|friction|solve|terms|forward|aba)\b",
                   rf"{prefix}_\1", code.text)  # fmt: skip
     return PlantCode(text, code.theta, code.varying)
 

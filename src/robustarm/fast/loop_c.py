@@ -111,6 +111,9 @@ typedef struct loop_context {
     const double *x;        /* the true state [q; q̇] at the sample (the law reads the sensors') */
     const void *mj_model;   /* with MuJoCo as the plant: this run's mjModel and mjData */
     void *mj_data;
+    int terms_ready;        /* B and n below are the plant's at this sample's true state */
+    double B[N * N];
+    double nb[N];
 } loop_context;
 
 static void disturbance(double t, double *tau)
@@ -190,14 +193,35 @@ static void mujoco_advance(const loop_context *c, double *x, const double *tau, 
     }
 }
 #else
-static void acceleration(const loop_context *c, double t, const double *q, const double *dq,
-    const double *tau, double *ddq)
+static void acceleration(loop_context *c, double t, const double *q, const double *dq,
+    const double *tau, double *ddq, int at_sample)
 {
     /* plant.Plant.acceleration: the model in force, the disturbance at t added to τ */
     double applied[N];
     int i;
     for (i = 0; i < N; ++i) applied[i] = tau[i];
     disturbance(t, applied);
+#ifdef SAMPLE_TERMS
+    if (at_sample) {
+        /* At the sample's true state the loop needs q̈ twice (V̇'s, for the law's candidate
+           torque, and RK4's first stage): B and n once, then q̈ = B⁻¹(τ − n) as plant_forward
+           computes it, to the last bit (9 % of a two-link run, measured) */
+        if (!c->terms_ready) {
+#ifdef PAYLOAD_CHANGE_TIME
+            if (c->segment)
+                after_terms(c->plant_p, q, dq, c->B, c->nb);
+            else
+#endif
+                plant_terms(c->plant_p, q, dq, c->B, c->nb);
+            c->terms_ready = 1;
+        }
+        for (i = 0; i < N; ++i) ddq[i] = applied[i] - c->nb[i];
+        plant_solve(c->B, ddq);
+        return;
+    }
+#else
+    (void)at_sample;
+#endif
 #ifdef PAYLOAD_CHANGE_TIME
     if (c->segment) {
         after_forward(c->plant_p, q, dq, applied, ddq);
@@ -208,13 +232,13 @@ static void acceleration(const loop_context *c, double t, const double *q, const
 }
 
 @PLANT_ACCELERATION@
-static void derivative(const loop_context *c, double t, const double *x, const double *tau,
-    double *out)
+static void derivative(loop_context *c, double t, const double *x, const double *tau,
+    double *out, int at_sample)
 {
-    /* ẋ = [q̇; q̈] under the held τ */
+    /* ẋ = [q̇; q̈] under the held τ; at_sample: x is the sample's true state */
     int i;
     for (i = 0; i < N; ++i) out[i] = x[N + i];
-    acceleration(c, t, x, x + N, tau, out + N);
+    acceleration(c, t, x, x + N, tau, out + N, at_sample);
 }
 #endif
 
@@ -277,6 +301,7 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
     c.x = x;
     c.mj_model = mj_model;
     c.mj_data = mj_data;
+    c.terms_ready = 0;
     /* the controller starts from what it reads, as a real one would (simulate.py) */
     measure(0, dt, noise, x, q_m, dq_m, q_previous);
     @PREFIX@_init(&s, q_m, dq_m);
@@ -290,6 +315,7 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
         long sub;
         int stage;
         c.t = t;
+        c.terms_ready = 0;
 #ifdef PAYLOAD_CHANGE_TIME
         c.segment = t >= PAYLOAD_CHANGE_TIME;
 #endif
@@ -351,7 +377,7 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
                     ts = t0 + cs;
                     for (i = 0; i < 2 * N; ++i) xs[i] = x[i] + cs * ks[stage - 1][i];
                 }
-                derivative(&c, ts, xs, tau, ks[stage]);
+                derivative(&c, ts, xs, tau, ks[stage], sub == 0 && stage == 0);
             }
             for (i = 0; i < 2 * N; ++i)
                 x[i] = x[i] + (h / 6.0) * (ks[0][i] + 2 * ks[1][i] + 2 * ks[2][i] + ks[3][i]);
@@ -394,7 +420,7 @@ void @ENTRY@(long b0, long b1, long n_params, const double *plant_p, double *x,
 PLANT_ACCELERATION = """static void plant_acceleration(const void *plant, const double q[N],
     const double dq[N], const double tau[N], double ddq[N])
 {
-    const loop_context *c = (const loop_context *)plant;
+    loop_context *c = (loop_context *)plant;  /* run_one's own: it keeps the sample's B, n */
     double applied[N];
     (void)q;  /* what the law read; the true plant's q̈ is at its true state */
     (void)dq;
@@ -405,7 +431,7 @@ PLANT_ACCELERATION = """static void plant_acceleration(const void *plant, const 
 #else
     limit(tau, c->previous, c->dt, applied);
 #endif
-    acceleration(c, c->t, c->x, c->x + N, applied, ddq);
+    acceleration(c, c->t, c->x, c->x + N, applied, ddq, 1);
 }
 """
 
@@ -486,6 +512,9 @@ def loop_source(
         "/* == the plant (robustarm.codegen.plant_c) ========================================= */\n"
     )
     count = log_size if signals is None else str(signals)
+    # the sample's B and n serve both its q̈ where every plant in the loop solves for q̈
+    terms = "plant_terms(" in plant and (not after or "after_terms(" in after)
+    plant = ("#define SAMPLE_TERMS\n" if terms else "") + plant
     middle = (
         f"{after}\n\n/* == the conditions (robustarm.fast.conditions) == */\n{conditions}\n"
         f"#define SIGNALS {count}\n"
