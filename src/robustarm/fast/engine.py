@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.control.base import Controller
+from robustarm.fast import buffers
 from robustarm.fast.packing import Prepared, mujoco_support, prepare, run_time_entries
 from robustarm.metrics import RUNNING_ROWS, SETTLING_TOLERANCE
 from robustarm.options import OK, divergence_message
@@ -126,13 +127,19 @@ def simulate_compiled(
     if mujoco:  # this run's MjData, stepped at T_s / substeps (MujocoEngine.advance)
         plant.engine.model.opt.timestep = dt_control / options.substeps
         run = ([plant.engine.model], [plant.engine.new_run()])
-    layout = logged_layout(controller, n) + conditions.signals(n)
-    t = np.arange(steps + 1) * dt_control
+    layout = loop.memo.get("layout")
+    if layout is None:  # its law's state at rest, once per loop: 80 µs of each run otherwise
+        layout = logged_layout(controller, n) + conditions.signals(n)
+        loop.memo["layout"] = layout
     refs = sample_references(trajectory, steps, dt_control, n)
     x = np.concatenate([q, dq])[None, :].astype(float)
     T = steps + 1
-    series = np.empty((1, 3, T, n))
-    signals = np.empty((1, loop.signal_rows, T))
+    # t, the series and the signals: views of one block of memory, a spare one where free
+    S = loop.signal_rows
+    memory = buffers.block(T * (1 + 3 * n + S))
+    t = np.multiply(np.arange(T), dt_control, out=memory[:T])
+    series = memory[T : T * (1 + 3 * n)].reshape(1, 3, T, n)
+    signals = memory[T * (1 + 3 * n) :].reshape(1, S, T)
     acc = np.zeros((1, RUNNING_ROWS, n))
     noise = noise_table(conditions, steps, [0 if sensors is None else sensors.seed])
     outcome, _rho = loop.run(
@@ -140,6 +147,7 @@ def simulate_compiled(
         bound=float(bound), log_every=1, rows=T, late_start=0.0, tolerance=SETTLING_TOLERANCE,
         series=series, signals=signals, acc=acc, noise=noise, mujoco=run, metrics=False,
     )  # fmt: skip
+    buffers.keep(memory)
     status, k = divmod(int(outcome[0]), steps + 1)
     stop = k + 1
     if progress is not None:

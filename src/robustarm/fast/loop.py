@@ -59,6 +59,9 @@ class CompiledLoop:
     controller_source: str
     conditions: Conditions = field(default_factory=Conditions)
     law: tuple[float, ...] = ()  # this design's numbers, set before each batch (loop_c.SET_LAW)
+    # What the engine derives once per loop (the logged layout): a loop in this process is
+    # one description, i.e. every number and class source of its design and conditions
+    memo: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def signal_rows(self) -> int:
