@@ -87,6 +87,12 @@ def test_a_ctrl_c_that_lands_in_a_finaliser_is_raised_again_where_it_can_be_hand
         "except KeyboardInterrupt:\n"
         "    print('interrupted')\n"
     )
+
+    # SIGINT as a terminal leaves it: a shell's background job (or CI) may start this process
+    # with it ignored, and then Python installs no handler for interrupt_main to call.
+    def terminal() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          timeout=60, check=False)  # fmt: skip
+                          timeout=60, check=False, preexec_fn=terminal)  # fmt: skip
     assert done.stdout.strip() == "interrupted" and "Exception ignored" not in done.stderr
