@@ -214,4 +214,6 @@ _NUMPY: dict[str, Callable[..., Any]] = {
 def components(x: Any) -> Any:
     """``(..., m)`` → ``(m, ...)``: the component-first view a model kernel indexes as ``x[i]``."""
     x = np.asarray(x, dtype=float)
-    return x if x.ndim == 1 else np.moveaxis(x, -1, 0)  # (m,) is its own view
+    # (m,) is its own view; the others by transpose, which is np.moveaxis(x, -1, 0) without its
+    # argument checks (8 µs a call: most of a batched model call's Python, measured)
+    return x if x.ndim == 1 else x.transpose(x.ndim - 1, *range(x.ndim - 1))

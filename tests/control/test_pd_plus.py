@@ -88,7 +88,8 @@ def test_the_pruned_norm_search_finds_the_largest_spectral_norm(n: int, rng) -> 
         return float(np.linalg.norm(C, ord=2, axis=(-2, -1)).max())
 
     c = rng.standard_normal((bounds.CHUNK + 7, n, n, n)) * rng.uniform(0.1, 3.0, (1, n, n, n))
-    assert bounds._max_bilinear_norm(c) == pytest.approx(every(c), rel=1e-12)
+    largest = every(c)  # the SVD of every matrix (seconds for n = 7: once)
+    assert bounds._max_bilinear_norm(c) == pytest.approx(largest, rel=1e-12)
     # Thousands of matrices with a larger Frobenius norm than the maximizer's (C(v) = (Σv) I:
     # ‖·‖_F = √n ‖·‖₂) and, in the last block, one rank-one C(v) = 1.2 √n v₁ e₁e₁ᵀ whose
     # spectral norm beats theirs: a search that stopped at the largest Frobenius norms misses it.
@@ -100,7 +101,7 @@ def test_the_pruned_norm_search_finds_the_largest_spectral_norm(n: int, rng) -> 
     assert found == pytest.approx(1.2 * np.sqrt(n), rel=1e-12)
     # tiny and huge symbols (the Gram matrices square them) and a broken model's
     for scale in (1e-170, 1e160):
-        assert bounds._max_bilinear_norm(c * scale) == pytest.approx(every(c) * scale, rel=1e-12)
+        assert bounds._max_bilinear_norm(c * scale) == pytest.approx(largest * scale, rel=1e-12)
     assert bounds._max_bilinear_norm(np.zeros((3, n, n, n))) == 0.0
     broken = c.copy()
     broken[-1, 0, 0, 0] = np.nan  # in the last block: a block's other matrices must not hide it

@@ -20,7 +20,7 @@ def unpack(theta: Array) -> tuple[Array, ...]:
     theta = np.asarray(theta, dtype=float)
     # One robot (P,): its entries as they are (moveaxis costs microseconds a call, and the
     # reference loop calls this several times per sample).
-    return tuple(theta) if theta.ndim == 1 else tuple(np.moveaxis(theta, -1, 0))
+    return tuple(theta) if theta.ndim == 1 else tuple(components(theta))
 
 
 def square(rows: Sequence[Sequence[Array | float]]) -> Array:
@@ -58,7 +58,8 @@ def call_matrix_kernel(kernel: Callable[..., None], n: int, theta: Array, *vecto
     p, parts, shape = _inputs(theta, vectors)
     out: Any = np.empty((n, n, *shape))
     kernel(p, *parts, out)
-    return out if not shape else np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
+    # (n, n, ...) → (..., n, n): np.moveaxis(out, (0, 1), (-2, -1)) as one transpose
+    return out if not shape else np.ascontiguousarray(out.transpose(*range(2, out.ndim), 0, 1))
 
 
 def call_vector_kernel(kernel: Callable[..., None], n: int, theta: Array, *vectors: Array) -> Array:
@@ -66,7 +67,7 @@ def call_vector_kernel(kernel: Callable[..., None], n: int, theta: Array, *vecto
     p, parts, shape = _inputs(theta, vectors)
     out: Any = np.empty((n, *shape))
     kernel(p, *parts, out)
-    return out if not shape else np.ascontiguousarray(np.moveaxis(out, 0, -1))
+    return out if not shape else np.ascontiguousarray(out.transpose(*range(1, out.ndim), 0))
 
 
 class PackedKernelMethods:
