@@ -6,8 +6,10 @@ One function, whatever the family::
     static void plant_forward(const double *plant_p, const double q[N], const double dq[N],
                               const double tau[N], double ddq[N]);
 
-and, where q̈ comes by a solve (closed forms, chains), ``plant_terms`` (B and n at a state):
-the loop computes them once at a sample's true state for the two q̈ it needs there.
+and its two halves, ``plant_prepare(plant_p, q, dq, shared)`` — what q̈ needs of the state
+alone, into ``shared`` (``PlantCode.shared`` doubles) — and ``plant_finish(plant_p, q, dq,
+shared, tau, ddq)``, which together compute what ``plant_forward`` computes, to the bit: the loop
+prepares a sample's true state once for the two q̈ it needs there (V̇'s and RK4's first stage).
 
 ``plant_p`` holds the plant's parameters that a batch varies (one row per run), so a campaign of
 perturbed plants is one compiled loop fed different rows; what no run varies is folded into
@@ -34,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from robustarm.codegen.model_c import c_number, friction_function
-from robustarm.codegen.tape import Tape, straight_line
+from robustarm.codegen.tape import Tape, split, straight_line
 from robustarm.models.closed_form.assemble import PackedKernelMethods
 from robustarm.models.tree.recursions import rigid_body
 from robustarm.resources import ConfigError
@@ -48,6 +50,7 @@ class PlantCode:
     text: str
     theta: np.ndarray
     varying: tuple[int, ...]
+    shared: int = 0  # doubles plant_prepare stores (0: no halves)
 
 
 SOLVE = """static void plant_solve(const double B[N * N], double x[N])
@@ -119,8 +122,30 @@ static void plant_forward(const double *plant_p, const double q[N],
     plant_terms(plant_p, q, dq, B, nb);
     for (i = 0; i < N; ++i) ddq[i] = tau[i] - nb[i];
     plant_solve(B, ddq);
+}
+
+static void plant_prepare(const double *plant_p, const double q[N], const double dq[N],
+    double shared[])
+{
+    /* B, then n */
+    plant_terms(plant_p, q, dq, shared, shared + N * N);
+}
+
+static void plant_finish(const double *plant_p, const double q[N], const double dq[N],
+    const double shared[], const double tau[N], double ddq[N])
+{
+    /* q̈ = B⁻¹(τ − n) from plant_prepare's B and n */
+    int i;
+    (void)plant_p;
+    (void)q;
+    (void)dq;
+    for (i = 0; i < N; ++i) ddq[i] = tau[i] - shared[N * N + i];
+    plant_solve(shared, ddq);
 }"""
 
+
+# The plant's functions, renamed for the plant after a payload change (``after_forward``, …).
+FUNCTIONS = r"\bplant_(mass|coriolis|gravity|friction|solve|terms|forward|aba|prepare|finish)\b"
 
 # The head of a plant function, where P may go unread (the arm's g reads no length, say).
 UNUSED_P = r"(static void plant_\w+\(const double \*plant_p, [^)]*\)\n\{\n)"
@@ -157,10 +182,10 @@ def _closed_form(model: PackedKernelMethods, varying: tuple[int, ...]) -> PlantC
     n = int(model.n)  # type: ignore[attr-defined]
     friction = friction_function(model, n).replace("model_friction", "plant_friction")
     text = "\n\n".join([friction, body, SOLVE, FORWARD_BY_SOLVE])
-    return PlantCode(text, theta, varying)
+    return PlantCode(text, theta, varying, n * n + n)
 
 
-def _tree(model: Any, varying: tuple[int, ...]) -> PlantCode:
+def _tree(model: Any, varying: tuple[int, ...], halves: bool) -> PlantCode:
     from robustarm.models.tree.recursions.tree_pack import pack_tree
 
     theta = pack_tree(model.tree)
@@ -180,7 +205,8 @@ def _tree(model: Any, varying: tuple[int, ...]) -> PlantCode:
         raise ConfigError(
             f"plant: a batch varies the tree's structure, not only numbers: {error}"
         ) from None
-    body = straight_line(tape, [(f"ddq[{i}]", x) for i, x in enumerate(out)])
+    outputs = [(f"ddq[{i}]", x) for i, x in enumerate(out)]
+    body = straight_line(tape, outputs)
     reads = "\n".join(body)
     unused = [f"    (void){a};" for a in ("plant_p", "q", "dq") if f"{a}[" not in reads]
     friction = friction_function(model, n).replace("model_friction", "plant_friction")
@@ -203,7 +229,48 @@ def _tree(model: Any, varying: tuple[int, ...]) -> PlantCode:
         "    plant_aba(plant_p, q, dq, f, ddq);",
         "}",
     ])  # fmt: skip
-    return PlantCode("\n\n".join([friction, forward]), np.asarray(theta, dtype=float), varying)
+    parts, shared = [friction, forward], 0
+    # the halves double the tree's C (its compile: +0.4-1 s for the Panda): where asked only
+    split = _halves(tape, outputs) if halves else None
+    if split is not None:
+        parts, shared = [*parts, split[0]], split[1]
+    return PlantCode("\n\n".join(parts), np.asarray(theta, dtype=float), varying, shared)
+
+
+def _halves(tape: Tape, outputs: list[tuple[str, Any]]) -> tuple[str, int] | None:
+    """The taped ABA as ``plant_prepare`` (what does not read τ − F(q̇): the kinematics, the
+    articulated inertias — most of its work) and ``plant_finish``; None where it cannot split."""
+    halves = split(tape, outputs, "f")
+    if halves is None:
+        return None
+    first, second, size = halves
+
+    def unused(lines: list[str], names: tuple[str, ...]) -> list[str]:
+        text = "\n".join(lines)
+        return [f"    (void){a};" for a in names if f"{a}[" not in text]
+
+    text = "\n".join([
+        "static void plant_prepare(const double *plant_p, const double q[N], const double dq[N],",
+        "    double shared[])",
+        "{",
+        "    /* the ABA's part that τ does not reach (tape.split) */",
+        *unused(first, ("plant_p", "q", "dq", "shared")),
+        *first,
+        "}",
+        "",
+        "static void plant_finish(const double *plant_p, const double q[N], const double dq[N],",
+        "    const double shared[], const double tau[N], double ddq[N])",
+        "{",
+        "    /* the rest, from plant_prepare's values: q̈ as plant_forward gives it, to the bit */",
+        "    double f[N];",
+        "    int i;",
+        *unused(second, ("plant_p", "q", "dq", "shared")),
+        "    plant_friction(dq, f);",
+        "    for (i = 0; i < N; ++i) f[i] = tau[i] - f[i];  /* τ − F(q̇), as PinocchioModel */",
+        *second,
+        "}",
+    ])  # fmt: skip
+    return text, size
 
 
 def _chain(model: Any, varying: tuple[int, ...]) -> PlantCode:
@@ -217,12 +284,16 @@ def _chain(model: Any, varying: tuple[int, ...]) -> PlantCode:
     body = re.sub(UNUSED_P, r"\1    (void)plant_p;\n", "\n\n".join(texts))
     friction = friction_function(model, model.n).replace("model_friction", "plant_friction")
     text = "\n\n".join([friction, body, SOLVE, FORWARD_BY_SOLVE])
-    return PlantCode(text, np.zeros(0), ())
+    return PlantCode(text, np.zeros(0), (), model.n * model.n + model.n)
 
 
-def plant_code(model: Any, varying: tuple[int, ...] = (), *, prefix: str = "plant") -> PlantCode:
+def plant_code(
+    model: Any, varying: tuple[int, ...] = (), *, prefix: str = "plant", halves: bool = False
+) -> PlantCode:
     """``plant_forward`` of ``model``; ``varying``: the entries of its packed parameters a
-    batch varies (read from plant_p at run time). ConfigError where a family has no C form.
+    batch varies (read from plant_p at run time); ``halves``: ``plant_prepare`` and
+    ``plant_finish`` too (a solve's always: they are a few lines; a tree's only when asked, as
+    they double its C). ConfigError where a family has no C form.
     ``prefix``: the functions' prefix (``after``: the plant after a payload change, whose
     functions then sit beside the first plant's)."""
     from robustarm.models.lagrange import LagrangianChain
@@ -235,12 +306,11 @@ def plant_code(model: Any, varying: tuple[int, ...] = (), *, prefix: str = "plan
         trees = sys.modules.get("robustarm.models.tree.model")
         if trees is None or not isinstance(model, trees.PinocchioModel):
             raise ConfigError(f"plant: a {type(model).__name__} has no C form")
-        code = _tree(model, varying)
+        code = _tree(model, varying, halves)
     if prefix == "plant":
         return code
-    text = re.sub(r"\bplant_(mass|coriolis|gravity|friction|solve|terms|forward|aba)\b",
-                  rf"{prefix}_\1", code.text)  # fmt: skip
-    return PlantCode(text, code.theta, code.varying)
+    text = re.sub(FUNCTIONS, rf"{prefix}_\1", code.text)
+    return PlantCode(text, code.theta, code.varying, code.shared)
 
 
 __all__ = ["PlantCode", "plant_code"]

@@ -277,3 +277,43 @@ def trace(kernel: Callable[..., None], theta: Any, arrays: Sequence[tuple[str, i
     tape = Tape()
     inputs = [np.array(tape.inputs(name, size), dtype=object) for name, size in arrays]
     return tape, run(kernel, theta, inputs, out_shape, work_rows)
+
+
+def split(
+    tape: Tape, outputs: Sequence[tuple[str, Any]], varying: str, *, indent: str = "    "
+) -> tuple[list[str], list[str], int] | None:
+    """The live statements of ``outputs`` in two parts: those that do not read the input array
+    ``varying`` (the first part, which ends by storing the values the second reads in
+    ``shared[0]`` … ``shared[size − 1]``), and the rest (which starts by reading them back).
+    Run one after the other they are :func:`straight_line`'s statements in its order, so the
+    outputs are the same to the bit; the first part serves any number of ``varying`` arrays.
+    None where the tape holds a call (its array result is not one value to store)."""
+    live: set[int] = set()
+    stack = [x.index for _, x in outputs if isinstance(x, Var) and x.index >= 0]
+    while stack:
+        k = stack.pop()
+        if k in live:
+            continue
+        live.add(k)
+        stack += [v.index for v in tape.lines[k][2] if v.index >= 0]
+    if any(k in tape.statements for k in live):
+        return None
+    reads = f"{varying}["
+    later: set[int] = set()  # the lines that read `varying`, directly or through another
+    for k in sorted(live):
+        if any(v.name.startswith(reads) if v.index < 0 else v.index in later
+               for v in tape.lines[k][2]):  # fmt: skip
+            later.add(k)
+    wanted = {v.index for k in later for v in tape.lines[k][2] if 0 <= v.index not in later}
+    wanted |= {x.index for _, x in outputs if isinstance(x, Var) and 0 <= x.index not in later}
+    slot = {k: j for j, k in enumerate(sorted(wanted))}
+    first: list[str] = []
+    second: list[str] = []
+    for k, (name, text, _) in enumerate(tape.lines):
+        if k in live:
+            (second if k in later else first).append(f"{indent}const double {name} = {text};")
+    first += [f"{indent}shared[{j}] = {tape.lines[k][0]};" for k, j in slot.items()]
+    second[:0] = [f"{indent}const double {tape.lines[k][0]} = shared[{j}];"
+                  for k, j in slot.items()]  # fmt: skip
+    second += [f"{indent}{target} = {_text(x)};" for target, x in outputs]
+    return first, second, len(slot)

@@ -342,16 +342,23 @@ def compiled_loop(
 
     lib = controller_library(controller, PREFIX, Provenance(**PROVENANCE), simulated=True)
     privileged = getattr(controller, "vdot_source", "") == "plant_acceleration"
-    plant_text = "" if mujoco else plant_code(plant_model, varying).text
+    # a law that reads the plant's q̈ (V̇) needs it twice at a sample: the plant's halves then
+    plant = None if mujoco else plant_code(plant_model, varying, halves=privileged)
     names = lib.log_names
     rho = names.index("rho") if "rho" in names else None
     log_size = len(names)
-    after_text = "" if after is None else plant_code(after, (), prefix="after").text
+    later = None if after is None else plant_code(after, (), prefix="after", halves=privileged)
+    # the halves of q̈ where every plant of the loop has them: room for the larger
+    shared = 0 if plant is None or not privileged else plant.shared
+    if later is not None:
+        shared = max(shared, later.shared) if shared and later.shared else 0
     unit = loop_c.loop_source(
-        lib, plant_text, privileged=privileged, rho_index=rho, mujoco=mujoco,
+        lib, "" if plant is None else plant.text, privileged=privileged, rho_index=rho,
+        mujoco=mujoco, shared=shared,
         conditions=defines(conditions),
         extra_log=extra_log(conditions, n, f"{PREFIX.upper()}_LOG_SIZE"),
-        signals=log_size + n * len(conditions.signals(n)), after=after_text,
+        signals=log_size + n * len(conditions.signals(n)),
+        after="" if later is None else later.text,
     )  # fmt: skip
     meta = f"{log_size}\n"
     files = {lib.header_name: lib.header, lib.source_name: lib.source, "loop.c": unit,

@@ -111,9 +111,10 @@ typedef struct loop_context {
     const double *x;        /* the true state [q; q̇] at the sample (the law reads the sensors') */
     const void *mj_model;   /* with MuJoCo as the plant: this run's mjModel and mjData */
     void *mj_data;
-    int terms_ready;        /* B and n below are the plant's at this sample's true state */
-    double B[N * N];
-    double nb[N];
+#ifdef SAMPLE_SHARED
+    int prepared;           /* shared holds plant_prepare's values of this sample's true state */
+    double shared[SAMPLE_SHARED];
+#endif
 } loop_context;
 
 static void disturbance(double t, double *tau)
@@ -201,22 +202,23 @@ static void acceleration(loop_context *c, double t, const double *q, const doubl
     int i;
     for (i = 0; i < N; ++i) applied[i] = tau[i];
     disturbance(t, applied);
-#ifdef SAMPLE_TERMS
+#ifdef SAMPLE_SHARED
     if (at_sample) {
         /* At the sample's true state the loop needs q̈ twice (V̇'s, for the law's candidate
-           torque, and RK4's first stage): B and n once, then q̈ = B⁻¹(τ − n) as plant_forward
-           computes it, to the last bit (9 % of a two-link run, measured) */
-        if (!c->terms_ready) {
+           torque, and RK4's first stage): what q̈ needs of the state alone once (B and n, or
+           the ABA's kinematics and articulated inertias), then the rest per torque, as
+           plant_forward computes it, to the bit */
 #ifdef PAYLOAD_CHANGE_TIME
-            if (c->segment)
-                after_terms(c->plant_p, q, dq, c->B, c->nb);
-            else
-#endif
-                plant_terms(c->plant_p, q, dq, c->B, c->nb);
-            c->terms_ready = 1;
+        if (c->segment) {
+            if (!c->prepared) after_prepare(c->plant_p, q, dq, c->shared);
+            c->prepared = 1;
+            after_finish(c->plant_p, q, dq, c->shared, applied, ddq);
+            return;
         }
-        for (i = 0; i < N; ++i) ddq[i] = applied[i] - c->nb[i];
-        plant_solve(c->B, ddq);
+#endif
+        if (!c->prepared) plant_prepare(c->plant_p, q, dq, c->shared);
+        c->prepared = 1;
+        plant_finish(c->plant_p, q, dq, c->shared, applied, ddq);
         return;
     }
 #else
@@ -301,7 +303,9 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
     c.x = x;
     c.mj_model = mj_model;
     c.mj_data = mj_data;
-    c.terms_ready = 0;
+#ifdef SAMPLE_SHARED
+    c.prepared = 0;
+#endif
     /* the controller starts from what it reads, as a real one would (simulate.py) */
     measure(0, dt, noise, x, q_m, dq_m, q_previous);
     @PREFIX@_init(&s, q_m, dq_m);
@@ -315,7 +319,9 @@ static long run_one(const double *plant_p, double *x, const double *refs, long s
         long sub;
         int stage;
         c.t = t;
-        c.terms_ready = 0;
+#ifdef SAMPLE_SHARED
+        c.prepared = 0;
+#endif
 #ifdef PAYLOAD_CHANGE_TIME
         c.segment = t >= PAYLOAD_CHANGE_TIME;
 #endif
@@ -420,7 +426,7 @@ void @ENTRY@(long b0, long b1, long n_params, const double *plant_p, double *x,
 PLANT_ACCELERATION = """static void plant_acceleration(const void *plant, const double q[N],
     const double dq[N], const double tau[N], double ddq[N])
 {
-    loop_context *c = (loop_context *)plant;  /* run_one's own: it keeps the sample's B, n */
+    loop_context *c = (loop_context *)plant;  /* run_one's own: it keeps the sample's values */
     double applied[N];
     (void)q;  /* what the law read; the true plant's q̈ is at its true state */
     (void)dq;
@@ -468,12 +474,14 @@ def loop_source(
     signals: int | None = None,
     after: str = "",
     mujoco: bool = False,
+    shared: int = 0,
 ) -> str:
     """The translation unit: the controller's source (included by name, so the file compiled is
     the file written), the plant's ``plant_forward`` text (and ``after_forward``, the plant
     after a payload change), the conditions' constants (:mod:`.conditions`) and the loop;
     ``signals`` the rows logged per sample (the law's and the conditions'); ``mujoco``: MuJoCo
-    steps the plant (``plant`` is then empty: the mjModel and mjData are run-time inputs)."""
+    steps the plant (``plant`` is then empty: the mjModel and mjData are run-time inputs);
+    ``shared``: the doubles the plants' ``*_prepare`` store (0: they have none)."""
     log_size = f"{lib.prefix.upper()}_LOG_SIZE"
     values = {
         "SUM_SQ": ACC_SUM_SQ,
@@ -512,9 +520,8 @@ def loop_source(
         "/* == the plant (robustarm.codegen.plant_c) ========================================= */\n"
     )
     count = log_size if signals is None else str(signals)
-    # the sample's B and n serve both its q̈ where every plant in the loop solves for q̈
-    terms = "plant_terms(" in plant and (not after or "after_terms(" in after)
-    plant = ("#define SAMPLE_TERMS\n" if terms else "") + plant
+    # a sample's true state prepared once for its two q̈ (plant_c's halves)
+    plant = (f"#define SAMPLE_SHARED {shared}\n" if shared else "") + plant
     middle = (
         f"{after}\n\n/* == the conditions (robustarm.fast.conditions) == */\n{conditions}\n"
         f"#define SIGNALS {count}\n"
