@@ -229,13 +229,8 @@ def _vars(*xs: Any) -> tuple[Var, ...]:
     return tuple(x for x in xs if isinstance(x, Var))
 
 
-def straight_line(
-    tape: Tape, outputs: Sequence[tuple[str, Any]], *, indent: str = "    "
-) -> list[str]:
-    """The live statements of ``tape`` (those the outputs need) and the output assignments.
-
-    An output that is an input read as it is, where that input is also a target (a state
-    field moved to another), is copied first, so no assignment reads what another wrote."""
+def _live(tape: Tape, outputs: Sequence[tuple[str, Any]]) -> set[int]:
+    """The lines of ``tape`` that ``outputs`` need."""
     live: set[int] = set()
     stack = [x.index for _, x in outputs if isinstance(x, Var) and x.index >= 0]
     while stack:
@@ -244,6 +239,17 @@ def straight_line(
             continue
         live.add(k)
         stack += [v.index for v in tape.lines[k][2] if v.index >= 0]
+    return live
+
+
+def straight_line(
+    tape: Tape, outputs: Sequence[tuple[str, Any]], *, indent: str = "    "
+) -> list[str]:
+    """The live statements of ``tape`` (those the outputs need) and the output assignments.
+
+    An output that is an input read as it is, where that input is also a target (a state
+    field moved to another), is copied first, so no assignment reads what another wrote."""
+    live = _live(tape, outputs)
     lines = []
     for k, (name, text, _) in enumerate(tape.lines):
         if k in live:
@@ -288,14 +294,7 @@ def split(
     Run one after the other they are :func:`straight_line`'s statements in its order, so the
     outputs are the same to the bit; the first part serves any number of ``varying`` arrays.
     None where the tape holds a call (its array result is not one value to store)."""
-    live: set[int] = set()
-    stack = [x.index for _, x in outputs if isinstance(x, Var) and x.index >= 0]
-    while stack:
-        k = stack.pop()
-        if k in live:
-            continue
-        live.add(k)
-        stack += [v.index for v in tape.lines[k][2] if v.index >= 0]
+    live = _live(tape, outputs)
     if any(k in tape.statements for k in live):
         return None
     reads = f"{varying}["
