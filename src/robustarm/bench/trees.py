@@ -92,7 +92,7 @@ def pinocchio_calls(plant: Any, controller: Any, result: Any) -> tuple[Callable[
 def bench_trees(quick: bool) -> list[Any]:
     """The rows of target 4's compiled tree (see the module docstring)."""
     from robustarm import simulate
-    from robustarm.bench.common import _row, _times
+    from robustarm.bench.common import _paired_times, _row, _times
 
     plant, traj, laws = _setup()
     t_final = 1.0 if quick else 10.0
@@ -104,16 +104,15 @@ def bench_trees(quick: bool) -> list[Any]:
         def compiled_run(c: Any = controller) -> Any:
             return simulate(plant, c, traj, t_final=t_final, q0=q0, engine="compiled")
 
-        ts_compiled = _times(compiled_run, repeats)
         calls, what = pinocchio_calls(plant, controller, compiled_run())
-        ts_calls = _times(calls, repeats)
+        ts_compiled, ts_calls, paired = _paired_times(compiled_run, calls, repeats)
         ts_ref = _times(
             lambda c=controller: simulate(
                 plant, c, traj, t_final=t_final, q0=q0, engine="reference"
             ),
             1 if quick else 3,
         )
-        fast, pin_m = float(np.median(ts_compiled)), float(np.median(ts_calls))
+        fast = float(np.median(ts_compiled))
         target = "4 Panda tree"
         rows += [
             _row(
@@ -121,10 +120,10 @@ def bench_trees(quick: bool) -> list[Any]:
                 f"simulate(), compiled tree, {law}, wrong model, {t_final:g} s (1 kHz, RK4)",
                 ts_compiled,
                 baseline="summed Pinocchio call cost of the same run",
-                ratio=fast / pin_m,
-                ratio_means="compiled / calls",
+                ratio=paired,
+                ratio_means="compiled / calls, the median of alternated pairs",
                 goal="≤ 0.3",  # #25's target (≤ 1.5 before it)
-                met=fast / pin_m <= 0.3,
+                met=paired <= 0.3,
             ),
             _row(target, f"summed Pinocchio call cost, {what}, tight Python loop", ts_calls),
             _row(
