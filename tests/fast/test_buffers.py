@@ -78,3 +78,25 @@ def test_no_block_larger_than_the_bound_is_kept() -> None:
     gc.collect()
     assert refs[0]() is None  # its memory went back
     assert refs[1]() is not None  # the pool holds this one
+
+
+def test_a_short_run_does_not_take_a_long_runs_block() -> None:
+    """A kept short Result holds a block of its own size, not a dropped long run's."""
+    long = run(49.0, t_final=10.0)
+    block = weakref.ref(long.q.base)
+    del long
+    gc.collect()
+    short = run(49.0, t_final=0.01)
+    assert short.q.base is not block()
+    assert short.q.base.nbytes <= buffers.SLACK * short.q.base.size * 8
+    again = run(49.0, t_final=10.0)  # and the long block still serves a long run
+    assert again.q.base is block()
+
+
+def test_memory_robustarm_did_not_allocate_is_never_used() -> None:
+    users = bytearray(8 * 1000)
+    buffers.keep(np.frombuffer(users)[10:])  # a view of a user's buffer, whose base is not ours
+    buffers.keep(np.frombuffer(users))
+    for size in (500, 990, 1000):
+        buffers.block(size)[:] = 7.0
+    assert not any(users)

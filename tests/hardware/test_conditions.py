@@ -115,6 +115,33 @@ def test_payload_change_switches_the_acceleration_at_its_time_and_not_before() -
     )
 
 
+@pytest.mark.parametrize("delay", [0, 1])
+def test_the_law_that_reads_the_plants_acceleration_runs_compiled_as_in_the_reference(
+    delay: int,
+) -> None:
+    """V̇ from the plant's q̈ under every condition at once: the compiled loop prepares each
+    sample's true state once for that q̈ and RK4's first stage (plant_prepare / plant_finish),
+    across the payload change (the other plant's halves from its time on), the limits, the
+    disturbance, noisy quantized sensors and two RK4 substeps."""
+    plant = Plant(
+        ARM,
+        actuators=Actuators(torque_limit=(900.0, 400.0), rate_limit=(2e5, 1e5)),
+        disturbance=Disturbance(constant=(5.0, -3.0), amplitude=(20.0, 10.0), omega=(6.0, 4.0)),
+        payload_change=PayloadChange(time=0.15, model=ARM.with_payload(8.0)),
+    )
+    sensors = Sensors(noise_q=(1e-4, 1e-4), resolution=(1e-5, 1e-5), seed=4)
+    runs = {
+        engine: simulate(plant, SEED_ROBUST, seed_reference(), t_final=0.3, substeps=2,
+                         sensors=sensors, delay_samples=delay, engine=engine)
+        for engine in ("reference", "compiled")
+    }  # fmt: skip
+    ref, fast = runs["reference"], runs["compiled"]
+    assert not ref.diverged and np.ptp(ref.signals["rho"]) > 0  # ρ adapted: V̇ was read
+    np.testing.assert_allclose(fast.q, ref.q, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(fast.tau, ref.tau, rtol=1e-10, atol=1e-8)
+    np.testing.assert_allclose(fast.signals["Vdot"], ref.signals["Vdot"], rtol=1e-8, atol=1e-8)
+
+
 def test_disturbance_enters_as_an_additive_torque() -> None:
     d = Disturbance(
         constant=(40.0, -15.0),

@@ -247,7 +247,7 @@ def _halves(tape: Tape, outputs: list[tuple[str, Any]]) -> tuple[str, int] | Non
 
     def unused(lines: list[str], names: tuple[str, ...]) -> list[str]:
         text = "\n".join(lines)
-        return [f"    (void){a};" for a in names if f"{a}[" not in text]
+        return [f"    (void){a};" for a in names if not re.search(rf"\b{a}\[", text)]
 
     text = "\n".join([
         "static void plant_prepare(const double *plant_p, const double q[N], const double dq[N],",

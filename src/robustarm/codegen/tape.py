@@ -291,9 +291,12 @@ def split(
     """The live statements of ``outputs`` in two parts: those that do not read the input array
     ``varying`` (the first part, which ends by storing the values the second reads in
     ``shared[0]`` … ``shared[size − 1]``), and the rest (which starts by reading them back).
-    Run one after the other they are :func:`straight_line`'s statements in its order, so the
-    outputs are the same to the bit; the first part serves any number of ``varying`` arrays.
-    None where the tape holds a call (its array result is not one value to store)."""
+    Each keeps the tape's order, and together they hold :func:`straight_line`'s statements,
+    each once (not in its order: the first part's are moved ahead of the second's). Every
+    statement is an assignment of a ``const double`` from values computed before it, with no
+    side effect, so each computes the same value wherever it sits: the outputs are the same to
+    the bit, and the first part serves any number of ``varying`` arrays. None where the tape
+    holds a call (its array result is not one value to store)."""
     live = _live(tape, outputs)
     if any(k in tape.statements for k in live):
         return None
