@@ -132,3 +132,20 @@ def test_bad_batches_are_refused() -> None:
     with pytest.raises(ValueError, match="compiled engine"):
         simulate_batch(plant, type("C", (ComputedTorque,), {})(WRONG, KP, KD), seed_reference(),
                        t_final=0.1)  # fmt: skip
+
+
+def test_the_noise_table_is_the_same_whatever_the_thread_count() -> None:
+    """Each run's draws come from its own seed, as the reference loop draws them, whichever
+    thread fills its row."""
+    from robustarm import Sensors
+    from robustarm.fast.conditions import Conditions, noise_table
+
+    conditions = Conditions.of(Plant(TwoLinkArm()), Sensors(noise_q=(1e-3, 1e-3),
+                                                            noise_dq=(1e-2, 1e-2)), 0)  # fmt: skip
+    seeds = [5, 0, 9, 5, 123]
+    tables = [noise_table(conditions, 300, seeds, threads=k) for k in (1, 2, 5)]
+    for table in tables[1:]:
+        assert np.array_equal(table, tables[0])
+    for b, seed in enumerate(seeds):
+        drawn = np.random.default_rng(seed).standard_normal((301, 4))
+        assert np.array_equal(tables[0][b], drawn)

@@ -246,7 +246,7 @@ def simulate_batch(
             bound=float(divergence_bound), log_every=int(log_every), rows=rows,
             late_start=late_start, tolerance=SETTLING_TOLERANCE, series=parts[2],
             signals=parts[3], acc=parts[4], threads=cores,
-            noise=noise_table(conditions, steps, seeds[members]),
+            noise=noise_table(conditions, steps, seeds[members], threads=cores),
         )  # fmt: skip
         if not whole:
             x[members], series[members], signals[members], acc[members] = parts[1:]

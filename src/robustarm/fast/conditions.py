@@ -15,6 +15,7 @@ the same numbers.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -132,15 +133,27 @@ def extra_log(conditions: Conditions, n: int, log_size: str) -> str:
     return "\n            ".join(lines) if lines else "(void)0;"
 
 
-def noise_table(conditions: Conditions, steps: int, seeds: Any) -> Array:
+def noise_table(conditions: Conditions, steps: int, seeds: Any, threads: int = 1) -> Array:
     """(B, steps + 1, columns) standard normal draws: run b's from ``seeds[b]``, drawn as the
-    reference loop draws them (:meth:`robustarm.hardware.Sensors.measure`)."""
+    reference loop draws them (:meth:`robustarm.hardware.Sensors.measure`), each into its row
+    in place; ``threads`` fill rows at once (NumPy's draws let go of the GIL: for 1,000 runs
+    of 10 s with noise on q and q̇ the table was 0.8-1.2 s of a 3.8 s batch on one core)."""
     kq, kdq = conditions.noise_columns
-    seeds = list(seeds)
-    table = np.zeros((len(seeds), steps + 1, kq + kdq))
-    if kq + kdq:
-        for b, seed in enumerate(seeds):
-            table[b] = np.random.default_rng(int(seed)).standard_normal((steps + 1, kq + kdq))
+    seeds = [int(seed) for seed in seeds]
+    if not kq + kdq:
+        return np.zeros((len(seeds), steps + 1, 0))
+    table = np.empty((len(seeds), steps + 1, kq + kdq))
+
+    def fill(b: int) -> None:
+        np.random.default_rng(seeds[b]).standard_normal(out=table[b])
+
+    workers = max(1, min(int(threads), len(seeds)))
+    if workers == 1:
+        for b in range(len(seeds)):
+            fill(b)
+    else:
+        with ThreadPoolExecutor(workers) as pool:
+            list(pool.map(fill, range(len(seeds))))
     return table
 
 
