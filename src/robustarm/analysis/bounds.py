@@ -91,8 +91,11 @@ class ChristoffelBound:
     samples: int
 
 
-def christoffel_bound(model: Model, q_samples: Array) -> ChristoffelBound:
-    c = christoffel_symbols(model.mass_matrix, q_samples)
+def christoffel_bound(
+    model: Model, q_samples: Array, *, symbols: Array | None = None
+) -> ChristoffelBound:
+    """``symbols``: the model's Christoffel symbols at ``q_samples``, where already computed."""
+    c = christoffel_symbols(model.mass_matrix, q_samples) if symbols is None else symbols
     max_symbol = float(np.abs(c).max())
     n = model.n
     return ChristoffelBound(_max_bilinear_norm(c), n**2 * max_symbol, max_symbol, len(q_samples))
@@ -122,15 +125,26 @@ class MismatchBounds:
     m2: float
 
 
-def mismatch_bounds(plant: Model, model: Model, q_samples: Array, k_qd1: float) -> MismatchBounds:
-    B, B_n = plant.mass_matrix(q_samples), model.mass_matrix(q_samples)
+def mismatch_bounds(
+    plant: Model,
+    model: Model,
+    q_samples: Array,
+    k_qd1: float,
+    *,
+    B: Array | None = None,
+    plant_symbols: Array | None = None,
+) -> MismatchBounds:
+    """``B``, ``plant_symbols``: the plant's B(q) and Christoffel symbols at ``q_samples``,
+    where already computed (finite differences of B: most of the time for a tree)."""
+    B = plant.mass_matrix(q_samples) if B is None else B
+    B_n = model.mass_matrix(q_samples)
     delta_M = float(np.linalg.norm(B - B_n, ord=2, axis=(-2, -1)).max())
     delta_g = float(
         np.linalg.norm(plant.gravity(q_samples) - model.gravity(q_samples), axis=-1).max()
     )
-    dc = christoffel_symbols(plant.mass_matrix, q_samples) - christoffel_symbols(
-        model.mass_matrix, q_samples
-    )
+    if plant_symbols is None:
+        plant_symbols = christoffel_symbols(plant.mass_matrix, q_samples)
+    dc = plant_symbols - christoffel_symbols(model.mass_matrix, q_samples)
     delta_C = k_qd1 * _max_bilinear_norm(dc)
     eig = np.linalg.eigvalsh(B)
     return MismatchBounds(delta_M, delta_C, delta_g, float(eig.min()), float(eig.max()))
@@ -195,8 +209,10 @@ def robust_rho_design(
     Q_M: float,
     velocity_range: float,
     K_norm: float,
+    B: Array | None = None,
 ) -> RobustRhoDesign:
-    B = plant.mass_matrix(q_samples)
+    """``B``: the plant's B(q) at ``q_samples``, where already computed."""
+    B = plant.mass_matrix(q_samples) if B is None else B
     eig = np.linalg.eigvalsh(B)
     # Bounds on the eigenvalues of B⁻¹, so that B_m ≤ ‖B⁻¹‖ ≤ B_M (eq. 3.32) and the constant
     # B̂ of eq. 3.33 achieves α = (B_M − B_m)/(B_M + B_m).

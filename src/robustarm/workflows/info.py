@@ -22,6 +22,7 @@ from robustarm.control import (
     error_system,
     lyapunov_matrix,
 )
+from robustarm.models.base import christoffel_symbols
 from robustarm.models.conformance import check_model
 
 
@@ -73,8 +74,11 @@ def _bounds_section(experiment: Experiment) -> list[str]:
     )
     sim = config.simulation
     k_qd1, k_qd2 = trajectory_bounds(experiment.trajectory, sim.t_final, sim.dt_control)
-    kc = christoffel_bound(plant, q)
-    mm = mismatch_bounds(plant, model, q, k_qd1)
+    # the plant's B(q) and Christoffel symbols serve three of the bounds: computed once
+    B = plant.mass_matrix(q)
+    symbols = christoffel_symbols(plant.mass_matrix, q)
+    kc = christoffel_bound(plant, q, symbols=symbols)
+    mm = mismatch_bounds(plant, model, q, k_qd1, B=B, plant_symbols=symbols)
     controller = experiment.controller
     K_norm = (
         float(np.linalg.norm(np.hstack([controller.Kp, controller.Kd]), 2))
@@ -82,7 +86,7 @@ def _bounds_section(experiment: Experiment) -> list[str]:
         else 0.0
     )
     rho = robust_rho_design(
-        plant, model, q, Q_M=k_qd2, velocity_range=a.velocity_range, K_norm=K_norm
+        plant, model, q, Q_M=k_qd2, velocity_range=a.velocity_range, K_norm=K_norm, B=B
     )
     lines = [
         "",
