@@ -36,3 +36,26 @@ def test_disabled_prints_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
     with progress.bar(total=2, desc="x", unit="run", enabled=False) as runs:
         runs.update(2)
     assert log.getvalue() == ""
+
+
+def test_a_run_reported_at_once_gets_no_bar_and_a_long_one_does(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The compiled engine reports a run's progress once it has ended: no bar is made for it.
+    Work that takes longer than progress.SHORT gets its bar at the first report after that."""
+    log = io.StringIO()
+    monkeypatch.setattr(progress.sys, "stderr", log)
+    monkeypatch.setattr(progress, "LOG_INTERVAL", 0.0)
+    made: list[object] = []
+    real = progress.bar
+    monkeypatch.setattr(progress, "bar", lambda **kw: made.append(kw) or real(**kw))
+    with progress.progress_bar("quick") as report:
+        for done in range(1000, 10_001, 1000):
+            report(done, 10_000)
+    assert not made and log.getvalue() == ""
+    monkeypatch.setattr(progress, "SHORT", 0.0)
+    with progress.progress_bar("slow") as report:
+        for done in range(1000, 10_001, 1000):
+            report(done, 10_000)
+    assert len(made) == 1
+    assert log.getvalue().splitlines()[-1].startswith("slow: 100%")

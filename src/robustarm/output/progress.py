@@ -6,12 +6,15 @@ from __future__ import annotations
 
 import contextlib
 import sys
+import time
 from collections.abc import Callable, Iterator
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
-from tqdm import tqdm
+if TYPE_CHECKING:  # imported where a bar is made (43 ms: not for a run that is done before)
+    from tqdm import tqdm
 
 LOG_INTERVAL = 10.0  # s: between progress lines where stderr is not a terminal
+SHORT = 0.5  # s: work done sooner gets no bar of simulated samples at all
 
 
 class _Lines:
@@ -35,6 +38,8 @@ def bar(*, total: int, desc: str, unit: str, enabled: bool = True, **options: An
     """A tqdm bar over ``total`` items on stderr (see the module's text); none if not enabled.
 
     options : further tqdm arguments (initial, smoothing, ...)."""
+    from tqdm import tqdm
+
     stream = sys.stderr
     if not enabled:
         return tqdm(total=total, desc=desc, unit=unit, disable=True, **options)
@@ -56,11 +61,23 @@ def bar(*, total: int, desc: str, unit: str, enabled: bool = True, **options: An
 
 @contextlib.contextmanager
 def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
-    """A :func:`bar` over simulated samples, as a progress callback ``(done, total)``."""
-    with bar(total=0, desc=label, unit="sample", unit_scale=True) as samples:
+    """A :func:`bar` over simulated samples, as a progress callback ``(done, total)``, made at
+    the first report after :data:`SHORT` seconds: a compiled run, which reports only once it
+    has ended (in milliseconds), gets none — what a bar would have shown of it is nothing (on a
+    terminal it is cleared at the end, in a log it waits :data:`LOG_INTERVAL`)."""
+    start = time.monotonic()
+    made: list[tqdm] = []
 
-        def update(done: int, total: int) -> None:
-            samples.total = total
-            samples.update(done - samples.n)
+    def update(done: int, total: int) -> None:
+        if not made:
+            if time.monotonic() - start < SHORT:
+                return
+            made.append(bar(total=total, desc=label, unit="sample", unit_scale=True))
+        made[0].total = total
+        made[0].update(done - made[0].n)
 
+    try:
         yield update
+    finally:
+        for samples in made:
+            samples.close()
