@@ -88,3 +88,11 @@ def test_split_puts_what_reads_the_input_second_and_keeps_the_order() -> None:
     whole = [line.strip() for line in straight_line(tape, out)]
     body = [x.strip() for x in first + second if "shared[" not in x]
     assert body == whole  # the same statements in the same order
+
+
+def test_the_halves_are_generated_only_where_asked() -> None:
+    for model in (TwoLinkArm(), load_robot("scara_pinocchio").pinocchio_model()):
+        model = model if hasattr(model, "theta") else PinocchioModel(model)
+        plain = plant_code(model)
+        assert plain.shared == 0 and "plant_prepare" not in plain.text
+        assert "plant_prepare" in plant_code(model, halves=True).text

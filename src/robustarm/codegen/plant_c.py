@@ -122,10 +122,10 @@ static void plant_forward(const double *plant_p, const double q[N],
     plant_terms(plant_p, q, dq, B, nb);
     for (i = 0; i < N; ++i) ddq[i] = tau[i] - nb[i];
     plant_solve(B, ddq);
-}
+}"""
 
-static void plant_prepare(const double *plant_p, const double q[N], const double dq[N],
-    double shared[])
+HALVES_BY_SOLVE = """static void plant_prepare(const double *plant_p, const double q[N],
+    const double dq[N], double shared[])
 {
     /* B, then n */
     plant_terms(plant_p, q, dq, shared, shared + N * N);
@@ -164,7 +164,7 @@ def _as_plant(text: str) -> str:
     return text
 
 
-def _closed_form(model: PackedKernelMethods, varying: tuple[int, ...]) -> PlantCode:
+def _closed_form(model: PackedKernelMethods, varying: tuple[int, ...], halves: bool) -> PlantCode:
     from robustarm.codegen.closed_form_c import closed_form_code
 
     code = closed_form_code(model, regressor=False)
@@ -181,8 +181,15 @@ def _closed_form(model: PackedKernelMethods, varying: tuple[int, ...]) -> PlantC
     body = re.sub(UNUSED_P, r"\1    (void)plant_p;\n", body)
     n = int(model.n)  # type: ignore[attr-defined]
     friction = friction_function(model, n).replace("model_friction", "plant_friction")
-    text = "\n\n".join([friction, body, SOLVE, FORWARD_BY_SOLVE])
-    return PlantCode(text, theta, varying, n * n + n)
+    text, shared = _by_solve([friction, body], n, halves)
+    return PlantCode(text, theta, varying, shared)
+
+
+def _by_solve(parts: list[str], n: int, halves: bool) -> tuple[str, int]:
+    """A solving family's text after its ``parts`` (friction, B, C, g) and the doubles its
+    ``plant_prepare`` stores (B and n; 0 without the halves)."""
+    tail = [SOLVE, FORWARD_BY_SOLVE, *([HALVES_BY_SOLVE] if halves else [])]
+    return "\n\n".join([*parts, *tail]), (n * n + n if halves else 0)
 
 
 def _tree(model: Any, varying: tuple[int, ...], halves: bool) -> PlantCode:
@@ -273,7 +280,7 @@ def _halves(tape: Tape, outputs: list[tuple[str, Any]]) -> tuple[str, int] | Non
     return text, size
 
 
-def _chain(model: Any, varying: tuple[int, ...]) -> PlantCode:
+def _chain(model: Any, varying: tuple[int, ...], halves: bool) -> PlantCode:
     from robustarm.codegen.lagrange_c import lagrange_code
 
     if varying:
@@ -283,8 +290,8 @@ def _chain(model: Any, varying: tuple[int, ...]) -> PlantCode:
     texts = [_as_plant(t) for name, t in code.functions if name in wanted]
     body = re.sub(UNUSED_P, r"\1    (void)plant_p;\n", "\n\n".join(texts))
     friction = friction_function(model, model.n).replace("model_friction", "plant_friction")
-    text = "\n\n".join([friction, body, SOLVE, FORWARD_BY_SOLVE])
-    return PlantCode(text, np.zeros(0), (), model.n * model.n + model.n)
+    text, shared = _by_solve([friction, body], model.n, halves)
+    return PlantCode(text, np.zeros(0), (), shared)
 
 
 def plant_code(
@@ -292,16 +299,16 @@ def plant_code(
 ) -> PlantCode:
     """``plant_forward`` of ``model``; ``varying``: the entries of its packed parameters a
     batch varies (read from plant_p at run time); ``halves``: ``plant_prepare`` and
-    ``plant_finish`` too (a solve's always: they are a few lines; a tree's only when asked, as
-    they double its C). ConfigError where a family has no C form.
+    ``plant_finish`` too (for a loop whose law reads the plant's q̈; a tree's double its C).
+    ConfigError where a family has no C form.
     ``prefix``: the functions' prefix (``after``: the plant after a payload change, whose
     functions then sit beside the first plant's)."""
     from robustarm.models.lagrange import LagrangianChain
 
     if isinstance(model, PackedKernelMethods):
-        code = _closed_form(model, varying)
+        code = _closed_form(model, varying, halves)
     elif isinstance(model, LagrangianChain):
-        code = _chain(model, varying)
+        code = _chain(model, varying, halves)
     else:
         trees = sys.modules.get("robustarm.models.tree.model")
         if trees is None or not isinstance(model, trees.PinocchioModel):

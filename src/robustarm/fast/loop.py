@@ -348,10 +348,9 @@ def compiled_loop(
     rho = names.index("rho") if "rho" in names else None
     log_size = len(names)
     later = None if after is None else plant_code(after, (), prefix="after", halves=privileged)
-    # the halves of q̈ where every plant of the loop has them: room for the larger
-    shared = 0 if plant is None or not privileged else plant.shared
-    if later is not None:
-        shared = max(shared, later.shared) if shared and later.shared else 0
+    # the halves where every plant of the loop has them: room for the larger's values
+    sizes = [code.shared for code in (plant, later) if code is not None]
+    shared = max(sizes) if sizes and all(sizes) else 0
     unit = loop_c.loop_source(
         lib, "" if plant is None else plant.text, privileged=privileged, rho_index=rho,
         mujoco=mujoco, shared=shared,
